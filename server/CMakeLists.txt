@@ -1,0 +1,1 @@
+# canyon-server (filled in by the server work).

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# Unit tests: every tests/unit/*.cpp goes into one GoogleTest binary.
+file(GLOB CANYON_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(canyon_unit_tests ${CANYON_UNIT_TEST_SOURCES})
+target_link_libraries(canyon_unit_tests PRIVATE canyon::solver GTest::gtest GTest::gtest_main)
+target_compile_definitions(canyon_unit_tests PRIVATE
+  CANYON_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  CANYON_SHARED_DATA_DEFAULT="${CANYON_SOURCE_DIR}/../shared/data")
+gtest_discover_tests(canyon_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Further suites (accuracy, integration over DDS, benchmarks) add their own folders.
+file(GLOB CANYON_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${CANYON_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

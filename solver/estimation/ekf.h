@@ -1,0 +1,35 @@
+#pragma once
+// Extended Kalman filter (the paper's Section III A-B): predict with the ProcessModel, update with
+// measurement factors linearised once at the predicted state. Markov: only the mean and covariance
+// of the current state are kept. The measurement models are the same Factor objects the smoother
+// uses, so EKF and FGO differ only in how they solve.
+#include <vector>
+
+#include "solver/estimation/factor.h"
+#include "solver/estimation/process_model.h"
+
+namespace canyon {
+
+struct EkfUpdateSummary {
+  int measurements = 0;   // scalar rows used
+  double innovation_chi2 = 0;  // r^T S^-1 r with whitened innovations
+  bool ok = false;
+};
+
+class Ekf {
+ public:
+  void initialize(const VecX& mean, const MatX& covariance);
+  bool initialized() const { return mean_.size() > 0; }
+  void predict(const ProcessModel& model);
+  // Factors must each refer to one state (the current one); they are linearised at the current mean.
+  EkfUpdateSummary update(const std::vector<FactorPtr>& measurements);
+
+  const VecX& mean() const { return mean_; }
+  const MatX& covariance() const { return covariance_; }
+
+ private:
+  VecX mean_;
+  MatX covariance_;
+};
+
+}  // namespace canyon

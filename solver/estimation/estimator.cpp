@@ -1,0 +1,191 @@
+#include "solver/estimation/estimator.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "solver/estimation/ekf_estimator.h"
+#include "solver/estimation/fgo_estimator.h"
+#include "solver/factors/position_fix_factor.h"
+#include "solver/factors/pseudorange_factor.h"
+#include "solver/geodesy.h"
+#include "solver/gnss/spp.h"
+#include "solver/gnss/weighting.h"
+
+namespace canyon {
+
+std::string_view estimatorName(EstimatorKind k) {
+  switch (k) {
+    case EstimatorKind::EkfLc: return "ekf-lc";
+    case EstimatorKind::EkfTc: return "ekf-tc";
+    case EstimatorKind::FgoLc: return "fgo-lc";
+    case EstimatorKind::FgoTc: return "fgo-tc";
+  }
+  return "?";
+}
+
+std::optional<EstimatorKind> parseEstimatorKind(std::string_view name) {
+  for (EstimatorKind k : kAllEstimators)
+    if (estimatorName(k) == name) return k;
+  return std::nullopt;
+}
+
+std::unique_ptr<Estimator> Estimator::create(EstimatorKind kind, const EstimatorOptions& options) {
+  if (isFactorGraph(kind)) return std::make_unique<FgoEstimator>(kind, options);
+  return std::make_unique<EkfEstimator>(kind, options);
+}
+
+bool Estimator::addImu(const ImuSample& s, std::string* why) {
+  auto fail = [&](const char* reason) { if (why) *why = reason; return false; };
+  if (!s.specific_force.allFinite() || !s.angular_rate.allFinite()) return fail("IMU sample is not finite");
+  if (s.orientation && (!s.orientation->coeffs().allFinite() || std::abs(s.orientation->norm() - 1.0) > 1e-3))
+    return fail("IMU orientation is not a unit quaternion");
+  if (!imu_.empty() && s.time <= imu_.back().time) return fail("IMU sample time is not after the previous sample");
+  if (initialized_ && s.time < last_epoch_time_) return fail("IMU sample is older than the last processed epoch");
+  if (options_.use_imu) imu_.push_back(s);
+  return true;
+}
+
+void Estimator::pruneImu(GpsNanos before) {
+  // Keep the last sample at or before `before`: it holds at the start of the next interval.
+  size_t first = 0;
+  while (first + 1 < imu_.size() && imu_[first + 1].time <= before) ++first;
+  imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(first));
+}
+
+std::vector<FactorPtr> Estimator::pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
+                                                     const Vec3& position, std::string* why) const {
+  std::vector<FactorPtr> out;
+  int skipped_low = 0, skipped_bad = 0;
+  for (const SatelliteObservation& obs : epoch.observations) {
+    if (!std::isfinite(obs.pseudorange) || !obs.sat_position.allFinite() || !std::isfinite(obs.cn0) || obs.cn0 < 0) {
+      ++skipped_bad;
+      continue;
+    }
+    // The adapter's elevation when it gave one, else from the predicted receiver position.
+    const double elevation = obs.elevation != 0.0 ? obs.elevation : lookAngles(position, obs.sat_position).elevation;
+    if (elevation < options_.gnss.min_elevation) { ++skipped_low; continue; }
+    const double variance = pseudorangeVariance(elevation, obs.cn0, options_.gnss.pseudorange);
+    auto f = std::make_shared<PseudorangeFactor>(key, obs, variance);
+    f->setLoss(options_.gnss.pseudorange_loss);
+    out.push_back(std::move(f));
+  }
+  if (out.empty() && why)
+    *why = "no usable pseudorange (" + std::to_string(skipped_low) + " below the elevation mask, " +
+           std::to_string(skipped_bad) + " not finite)";
+  return out;
+}
+
+EpochResiduals Estimator::residualsAt(const VecX& state, const std::vector<FactorPtr>& factors) const {
+  EpochResiduals r;
+  VecX error;
+  double sum = 0;
+  for (const FactorPtr& f : factors) {
+    f->evaluate({&state}, error, nullptr);
+    if (auto* pr = dynamic_cast<const PseudorangeFactor*>(f.get())) {
+      const double s = (f->sqrtInformation() * error).norm();
+      r.satellites.push_back({pr->observation().system, pr->observation().prn, -error(0), pr->sigma(), f->loss().weight(s)});
+      sum += -error(0);
+    } else if (dynamic_cast<const PositionFixFactor*>(f.get())) {
+      r.fix = -error.head<3>();
+      r.lc_norm = r.fix.norm();
+    }
+  }
+  if (!r.satellites.empty()) r.tc_mean = sum / static_cast<double>(r.satellites.size());
+  return r;
+}
+
+Estimator::FirstState Estimator::firstState(const Vec3& position, const std::array<double, kNumSystems>* clocks,
+                                            const std::array<bool, kNumSystems>* present) const {
+  const int n = StateLayout::dimension(coupling());
+  const InitialUncertainty& u = options_.initial;
+  FirstState f{VecX::Zero(n), VecX(n)};
+  f.mean.segment<3>(StateLayout::kPosition) = position;
+  f.sigmas.segment<3>(StateLayout::kPosition).setConstant(u.position_sigma);
+  f.sigmas.segment<3>(StateLayout::kVelocity).setConstant(u.velocity_sigma);
+  f.sigmas.segment<3>(StateLayout::kAccelBias).setConstant(u.accel_bias_sigma);
+  if (coupling() == Coupling::Tight) {
+    // A constellation absent at start gets the mean of the others' clocks (inter-system biases
+    // are small next to the receiver clock) with a wide sigma.
+    double sum = 0;
+    int count = 0;
+    for (int s = 0; s < kNumSystems; ++s)
+      if ((*present)[s]) { sum += (*clocks)[s]; ++count; }
+    const double mean = count > 0 ? sum / count : 0.0;
+    for (int s = 0; s < kNumSystems; ++s) {
+      f.mean(StateLayout::kClock + s) = (*present)[s] ? (*clocks)[s] : mean;
+      f.sigmas(StateLayout::kClock + s) = (*present)[s] ? u.clock_sigma : u.absent_clock_sigma;
+    }
+    f.sigmas(StateLayout::kClockDrift) = u.clock_drift_sigma;
+  }
+  return f;
+}
+
+EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first) {
+  EpochResult result;
+  const auto start = std::chrono::steady_clock::now();
+  const StateKey key = next_key_;
+  std::optional<ProcessModel> transition;
+  if (!initialized_) {
+    initializeState(key, time, first->mean, first->sigmas);
+    initialized_ = true;
+  } else {
+    const ImuIncrement inc = integrateImu(imu_, last_epoch_time_, time, options_.imu);
+    transition = makeProcessModel(coupling(), inc, newestState().segment<3>(StateLayout::kPosition), options_.process);
+    result.used_imu = transition->used_imu;
+  }
+  processEpoch(key, time, transition, factors, result);
+  ++next_key_;
+  last_epoch_time_ = time;
+  pruneImu(time);
+  result.accepted = true;
+  result.residuals = residualsAt(result.newest.state, factors);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
+  EpochResult refused;
+  if (coupling() != Coupling::Tight) { refused.reason = "pseudoranges are not used by a loosely coupled estimator"; return refused; }
+  if (initialized_ && epoch.time <= last_epoch_time_) { refused.reason = "epoch time is not after the previous epoch"; return refused; }
+  std::optional<FirstState> first;
+  Vec3 position;
+  if (!initialized_) {
+    std::string why;
+    const auto spp = solveSpp(epoch, SppOptions{}, &why);
+    if (!spp) { refused.reason = "waiting for a first single-point solution: " + why; return refused; }
+    first = firstState(spp->position, &spp->clock_bias, &spp->system_present);
+    position = spp->position;
+  } else {
+    position = newestState().segment<3>(StateLayout::kPosition);
+  }
+  std::string why;
+  auto factors = pseudorangeFactors(epoch, next_key_, position, &why);
+  if (factors.empty()) { refused.reason = why; return refused; }
+  return processMeasurements(epoch.time, std::move(factors), first ? &*first : nullptr);
+}
+
+EpochResult Estimator::addFix(const PositionFix& fix) {
+  EpochResult refused;
+  if (coupling() != Coupling::Loose) { refused.reason = "position fixes are not used by a tightly coupled estimator"; return refused; }
+  if (initialized_ && fix.time <= last_epoch_time_) { refused.reason = "fix time is not after the previous epoch"; return refused; }
+  if (!fix.position.allFinite()) { refused.reason = "fix position is not finite"; return refused; }
+  Mat3 cov;
+  const bool has_cov = fix.covariance && fix.covariance->allFinite() && fix.covariance->llt().info() == Eigen::Success;
+  if (options_.gnss.use_fix_covariance && has_cov) {
+    cov = *fix.covariance;
+  } else if (fix.hdop > 0 && std::isfinite(fix.hdop)) {
+    cov = Mat3::Identity() * std::pow(fix.hdop * options_.gnss.s_uere, 2);  // (11)
+  } else if (has_cov) {
+    cov = *fix.covariance;
+  } else {
+    refused.reason = "fix has neither an HDOP nor a valid covariance";
+    return refused;
+  }
+  auto f = std::make_shared<PositionFixFactor>(next_key_, fix.position, cov);
+  f->setLoss(options_.gnss.fix_loss);
+  std::optional<FirstState> first;
+  if (!initialized_) first = firstState(fix.position, nullptr, nullptr);
+  return processMeasurements(fix.time, {f}, first ? &*first : nullptr);
+}
+
+}  // namespace canyon

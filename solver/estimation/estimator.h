@@ -1,0 +1,118 @@
+#pragma once
+// One of the paper's four GNSS/INS integrations fed with a time-ordered sample stream.
+// Estimator owns what the four share: the IMU buffer and its integration between epochs, the
+// measurement factors of each epoch, initialisation from the first GNSS solution and the
+// residuals; the EKF and FGO backends differ only in how they solve.
+#include <array>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "solver/estimation/estimator_options.h"
+#include "solver/estimation/factor.h"
+#include "solver/estimation/process_model.h"
+#include "solver/measurements.h"
+
+namespace canyon {
+
+enum class EstimatorKind { EkfLc, EkfTc, FgoLc, FgoTc };
+constexpr EstimatorKind kAllEstimators[] = {EstimatorKind::EkfLc, EstimatorKind::EkfTc, EstimatorKind::FgoLc,
+                                            EstimatorKind::FgoTc};
+
+std::string_view estimatorName(EstimatorKind k);  // "ekf-lc", "ekf-tc", "fgo-lc", "fgo-tc"
+std::optional<EstimatorKind> parseEstimatorKind(std::string_view name);
+inline Coupling couplingOf(EstimatorKind k) {
+  return (k == EstimatorKind::EkfLc || k == EstimatorKind::FgoLc) ? Coupling::Loose : Coupling::Tight;
+}
+inline bool isFactorGraph(EstimatorKind k) { return k == EstimatorKind::FgoLc || k == EstimatorKind::FgoTc; }
+
+struct StateEstimate {
+  StateKey key = 0;
+  GpsNanos time = 0;
+  VecX state;
+  Mat3 position_covariance = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());  // NaN: not computed
+};
+
+struct SatelliteResidual {
+  GnssSystem system = GnssSystem::GPS;
+  int prn = 0;
+  double residual = 0;  // m, measured minus predicted at the estimate
+  double sigma = 0;     // m, the factor's standard deviation
+  double weight = 1;    // robust IRLS weight
+};
+
+struct EpochResiduals {
+  std::vector<SatelliteResidual> satellites;  // tight coupling
+  Vec3 fix = Vec3::Zero();                    // loose coupling, ECEF, measured minus estimated
+  double lc_norm = 0;                          // the paper's (34)
+  double tc_mean = 0;                          // the paper's (35)
+};
+
+struct EpochResult {
+  bool accepted = false;
+  std::string reason;                  // why the epoch was not used (accepted == false)
+  StateEstimate newest;                // the real-time estimate
+  std::vector<StateEstimate> window;   // FGO: every active state, oldest first (EKF: the newest)
+  std::vector<StateEstimate> departed; // FGO: states that left the window in this epoch (final)
+  EpochResiduals residuals;
+  int iterations = 0;
+  int rank_deficiency = 0;
+  bool used_imu = false;
+  double seconds = 0;                  // processing time of this epoch
+};
+
+class Estimator {
+ public:
+  static std::unique_ptr<Estimator> create(EstimatorKind kind, const EstimatorOptions& options);
+  virtual ~Estimator() = default;
+
+  EstimatorKind kind() const { return kind_; }
+  Coupling coupling() const { return couplingOf(kind_); }
+  bool initialized() const { return initialized_; }
+  const EstimatorOptions& options() const { return options_; }
+
+  // IMU samples must come in time order; an out-of-order or non-finite sample is rejected.
+  bool addImu(const ImuSample& sample, std::string* why = nullptr);
+  // A GNSS epoch. Tightly coupled estimators use pseudorange epochs and loosely coupled ones use
+  // fixes; the other kind is refused with a reason.
+  EpochResult addPseudoranges(const PseudorangeEpoch& epoch);
+  EpochResult addFix(const PositionFix& fix);
+
+  // Window in seconds (infinity = batch). Only the factor graph has one; the EKF reports 0.
+  virtual void setWindow(double seconds) {}
+  virtual double window() const { return 0; }
+  // Every state still held (FGO: the window; EKF: the current state), oldest first.
+  virtual std::vector<StateEstimate> heldStates() const = 0;
+
+ protected:
+  Estimator(EstimatorKind kind, const EstimatorOptions& options) : kind_(kind), options_(options) {}
+
+  virtual void initializeState(StateKey key, GpsNanos time, const VecX& mean, const VecX& sigmas) = 0;
+  // Adds the state `key` at `time` (predicted from the newest state unless this is the first),
+  // the measurement factors, and solves. Fills newest/window/departed/iterations.
+  virtual void processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
+                            const std::vector<FactorPtr>& measurements, EpochResult& result) = 0;
+  virtual VecX newestState() const = 0;
+
+ private:
+  struct FirstState { VecX mean; VecX sigmas; };
+  FirstState firstState(const Vec3& position, const std::array<double, kNumSystems>* clocks,
+                        const std::array<bool, kNumSystems>* present) const;
+  EpochResult processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first);
+  std::vector<FactorPtr> pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key, const Vec3& position,
+                                            std::string* why) const;
+  EpochResiduals residualsAt(const VecX& state, const std::vector<FactorPtr>& factors) const;
+  void pruneImu(GpsNanos before);
+
+  EstimatorKind kind_;
+  EstimatorOptions options_;
+  bool initialized_ = false;
+  StateKey next_key_ = 0;
+  GpsNanos last_epoch_time_ = 0;
+  std::vector<ImuSample> imu_;
+};
+
+}  // namespace canyon

@@ -1,0 +1,171 @@
+#include "solver/estimation/estimator_options.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace canyon {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Reads the keys of one YAML map into fields; anything not listed is an error naming the key.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path, const std::string& source)
+      : node_(node), path_(std::move(path)), source_(source) {
+    if (node_ && !node_.IsMap()) fail(path_, "must be a map");
+  }
+  ~Section() noexcept(false) {
+    if (!node_ || std::uncaught_exceptions() > 0) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!known_.count(key)) fail(path_ + key, "unknown key");
+    }
+  }
+  void number(const std::string& key, double& out, double scale = 1.0, bool positive = false) {
+    known_[key] = true;
+    if (!node_ || !node_[key]) return;
+    double v;
+    try { v = node_[key].as<double>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be a number"); }
+    if (!std::isfinite(v) && !(key == "window_s" && v > 0)) fail(path_ + key, "must be finite");
+    if (positive && !(v > 0)) fail(path_ + key, "must be positive");
+    out = v * scale;
+  }
+  void integer(const std::string& key, int& out) {
+    known_[key] = true;
+    if (!node_ || !node_[key]) return;
+    try { out = node_[key].as<int>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be an integer"); }
+    if (out < 1) fail(path_ + key, "must be at least 1");
+  }
+  void boolean(const std::string& key, bool& out) {
+    known_[key] = true;
+    if (!node_ || !node_[key]) return;
+    try { out = node_[key].as<bool>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be true or false"); }
+  }
+  std::string text(const std::string& key) {
+    known_[key] = true;
+    if (!node_ || !node_[key]) return {};
+    try { return node_[key].as<std::string>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be a string"); }
+    return {};
+  }
+  YAML::Node child(const std::string& key) {
+    known_[key] = true;
+    return node_ ? node_[key] : YAML::Node();
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    throw std::runtime_error(source_ + ": " + key + ": " + why);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  const std::string& source_;
+  std::map<std::string, bool> known_;
+};
+
+void readLoss(Section& parent, const std::string& key, RobustLoss& loss, const std::string& source) {
+  Section s(parent.child(key), parent.path() + key + ".", source);
+  const std::string kind = s.text("kind");
+  if (!kind.empty()) {
+    const auto k = parseLossKind(kind);
+    if (!k) s.fail(s.path() + "kind", "must be none, huber or cauchy");
+    loss.kind = *k;
+  }
+  s.number("scale", loss.scale, 1.0, true);
+}
+
+}  // namespace
+
+EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(source + ": not valid YAML: " + e.what());
+  }
+  EstimatorOptions o;
+  if (root.IsNull()) return o;
+  Section top(root, "", source);
+  top.boolean("use_imu", o.use_imu);
+  {
+    Section s(top.child("process"), "process.", source);
+    s.number("position_sigma", o.process.position_sigma, 1.0, true);
+    s.number("accel_bias_sigma", o.process.accel_bias_sigma, 1.0, true);
+    s.number("ins_velocity_sigma", o.process.ins_velocity_sigma, 1.0, true);
+    s.number("no_imu_velocity_sigma", o.process.no_imu_velocity_sigma, 1.0, true);
+    s.number("clock_sigma", o.process.clock_sigma, 1.0, true);
+    s.number("clock_drift_sigma", o.process.clock_drift_sigma, 1.0, true);
+  }
+  {
+    Section s(top.child("initial"), "initial.", source);
+    s.number("position_sigma", o.initial.position_sigma, 1.0, true);
+    s.number("velocity_sigma", o.initial.velocity_sigma, 1.0, true);
+    s.number("accel_bias_sigma", o.initial.accel_bias_sigma, 1.0, true);
+    s.number("clock_sigma", o.initial.clock_sigma, 1.0, true);
+    s.number("absent_clock_sigma", o.initial.absent_clock_sigma, 1.0, true);
+    s.number("clock_drift_sigma", o.initial.clock_drift_sigma, 1.0, true);
+  }
+  {
+    Section s(top.child("gnss"), "gnss.", source);
+    s.number("s_uere", o.gnss.s_uere, 1.0, true);
+    s.boolean("use_fix_covariance", o.gnss.use_fix_covariance);
+    s.number("min_elevation_deg", o.gnss.min_elevation, kDeg);
+    readLoss(s, "pseudorange_loss", o.gnss.pseudorange_loss, source);
+    readLoss(s, "fix_loss", o.gnss.fix_loss, source);
+    Section w(s.child("weighting"), "gnss.weighting.", source);
+    w.boolean("enabled", o.gnss.pseudorange.enabled);
+    w.number("sigma0", o.gnss.pseudorange.sigma0, 1.0, true);
+    w.number("T", o.gnss.pseudorange.threshold_T);
+    w.number("F", o.gnss.pseudorange.F);
+    w.number("A", o.gnss.pseudorange.A, 1.0, true);
+    w.number("a", o.gnss.pseudorange.a, 1.0, true);
+    w.number("min_elevation_deg", o.gnss.pseudorange.min_elevation, kDeg, true);
+  }
+  {
+    Section s(top.child("imu"), "imu.", source);
+    s.number("max_gap_s", o.imu.max_gap_s, 1.0, true);
+  }
+  {
+    Section s(top.child("smoother"), "smoother.", source);
+    const std::string window = s.text("window");
+    if (!window.empty()) {
+      if (window == "batch") {
+        o.smoother.window_s = std::numeric_limits<double>::infinity();
+      } else {
+        try {
+          size_t used = 0;
+          o.smoother.window_s = std::stod(window, &used);
+          if (used != window.size() || !(o.smoother.window_s >= 0)) throw std::invalid_argument(window);
+        } catch (const std::exception&) {
+          s.fail("smoother.window", "must be a number of seconds >= 0 or \"batch\"");
+        }
+      }
+    }
+    s.integer("max_iterations", o.smoother.max_iterations);
+    s.boolean("levenberg_marquardt", o.smoother.levenberg_marquardt);
+    s.number("initial_lambda", o.smoother.initial_lambda, 1.0, true);
+    s.number("step_tolerance", o.smoother.step_tolerance, 1.0, true);
+    const std::string solver = s.text("linear_solver");
+    if (solver == "qr") o.smoother.linear_solver = LinearSolverKind::QR;
+    else if (solver == "cholesky" || solver.empty()) o.smoother.linear_solver = LinearSolverKind::Cholesky;
+    else s.fail("smoother.linear_solver", "must be cholesky or qr");
+  }
+  return o;
+}
+
+EstimatorOptions loadEstimatorOptions(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseEstimatorOptions(text.str(), path);
+}
+
+}  // namespace canyon

@@ -1,0 +1,66 @@
+#pragma once
+// Every numeric option of the estimators, with the paper's values as defaults (Table 1, (11),
+// (24), (29)). Process noise is given per sqrt(second): at the paper's 1 Hz the per-epoch sigmas
+// equal the paper's. The YAML keys are the field names (see config/canyon.yaml).
+#include <limits>
+#include <string>
+
+#include "solver/estimation/imu_integration.h"
+#include "solver/estimation/robust_loss.h"
+#include "solver/gnss/weighting.h"
+
+namespace canyon {
+
+struct ProcessNoise {
+  double position_sigma = 0.3;         // m/sqrt(s), motion model (24)
+  double accel_bias_sigma = 0.01;      // m/s^2/sqrt(s), bias random walk (24)
+  double ins_velocity_sigma = 0.15;    // m/s/sqrt(s), INS factor (29)
+  double no_imu_velocity_sigma = 1.0;  // m/s/sqrt(s), constant-velocity model when no IMU is usable
+  double clock_sigma = 1.0;            // m/sqrt(s), receiver clock bias random walk
+  double clock_drift_sigma = 0.5;      // m/s/sqrt(s), clock drift random walk
+};
+
+struct InitialUncertainty {
+  double position_sigma = 30.0;     // m, around the first GNSS solution
+  double velocity_sigma = 10.0;     // m/s, around zero
+  double accel_bias_sigma = 0.1;    // m/s^2
+  double clock_sigma = 100.0;       // m, around the first SPP clocks
+  double absent_clock_sigma = 1000.0;  // m, for a constellation not seen at start
+  double clock_drift_sigma = 100.0;    // m/s
+};
+
+struct GnssNoise {
+  double s_uere = 10.0;                  // m, user-equivalent range error of (11)
+  bool use_fix_covariance = false;       // true: a fix's own covariance replaces (11) when present
+  ElevationCn0Weighting pseudorange;     // (17) as a variance factor
+  double min_elevation = 0.0;            // rad, pseudoranges below are not used
+  RobustLoss pseudorange_loss;           // none by default, as in the paper
+  RobustLoss fix_loss;
+};
+
+enum class LinearSolverKind { Cholesky, QR };
+
+struct SmootherOptions {
+  double window_s = std::numeric_limits<double>::infinity();  // states older than newest - window leave
+  int max_iterations = 10;           // Gauss-Newton / LM iterations per epoch
+  bool levenberg_marquardt = true;   // false: plain Gauss-Newton
+  double initial_lambda = 1e-5;      // LM damping, relative to diag(H)
+  double step_tolerance = 1e-4;      // stop when max |dx| (m, m/s, ...) falls below
+  LinearSolverKind linear_solver = LinearSolverKind::Cholesky;
+};
+
+struct EstimatorOptions {
+  ProcessNoise process;
+  InitialUncertainty initial;
+  GnssNoise gnss;
+  ImuIntegrationOptions imu;
+  bool use_imu = true;               // false: constant-velocity motion model only
+  SmootherOptions smoother;
+};
+
+// Reads a YAML config (all keys optional, unknown keys are an error naming the key); throws
+// std::runtime_error with file, key and reason on bad input.
+EstimatorOptions loadEstimatorOptions(const std::string& yaml_path);
+EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::string& source_name);
+
+}  // namespace canyon

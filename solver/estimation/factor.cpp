@@ -1,0 +1,69 @@
+#include "solver/estimation/factor.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <stdexcept>
+
+namespace canyon {
+
+Factor::Factor(std::vector<StateKey> keys, MatX sqrt_information)
+    : keys_(std::move(keys)), sqrt_information_(std::move(sqrt_information)) {}
+
+Linearization Factor::linearize(const std::vector<const VecX*>& states) const {
+  Linearization out;
+  VecX error;
+  evaluate(states, error, &out.jacobians);
+  VecX whitened = sqrt_information_ * error;
+  out.whitened_norm = whitened.norm();
+  out.weight = loss_.weight(out.whitened_norm);
+  const double sw = std::sqrt(out.weight);
+  out.residual = sw * whitened;
+  for (MatX& j : out.jacobians) j = sw * (sqrt_information_ * j);
+  return out;
+}
+
+double Factor::cost(const std::vector<const VecX*>& states) const {
+  VecX error;
+  evaluate(states, error, nullptr);
+  return loss_.cost((sqrt_information_ * error).norm());
+}
+
+MatX sqrtInformationFromCovariance(const MatX& covariance) {
+  Eigen::LLT<MatX> llt(covariance.inverse());
+  if (llt.info() != Eigen::Success || !covariance.allFinite())
+    throw std::invalid_argument("covariance is not symmetric positive definite");
+  return llt.matrixU();
+}
+
+MatX sqrtInformationFromSigmas(const VecX& sigmas) {
+  if (!sigmas.allFinite() || (sigmas.array() <= 0).any())
+    throw std::invalid_argument("noise sigmas must be finite and positive");
+  return sigmas.cwiseInverse().asDiagonal();
+}
+
+std::vector<MatX> numericalJacobians(const Factor& f, const std::vector<const VecX*>& states, double step) {
+  std::vector<VecX> copies;
+  for (const VecX* s : states) copies.push_back(*s);
+  std::vector<const VecX*> ptrs;
+  for (const VecX& c : copies) ptrs.push_back(&c);
+  std::vector<MatX> out;
+  VecX plus, minus;
+  for (size_t k = 0; k < copies.size(); ++k) {
+    MatX j(f.residualDimension(), copies[k].size());
+    for (int i = 0; i < copies[k].size(); ++i) {
+      const double x0 = copies[k][i];
+      // An absolute floor keeps the step well above the rounding of ECEF-sized neighbours (~1e-9 m).
+      const double h = step * std::max(100.0, std::abs(x0));
+      copies[k][i] = x0 + h;
+      f.evaluate(ptrs, plus, nullptr);
+      copies[k][i] = x0 - h;
+      f.evaluate(ptrs, minus, nullptr);
+      copies[k][i] = x0;
+      j.col(i) = (plus - minus) / (2 * h);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+}  // namespace canyon

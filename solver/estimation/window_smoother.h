@@ -1,0 +1,92 @@
+#pragma once
+// The reference factor-graph smoother: every update re-solves the whole window from scratch with
+// Levenberg-Marquardt (or Gauss-Newton) on SuiteSparse, relinearising every factor at every
+// iteration. States older than the window are marginalised exactly (Schur complement) into a
+// MarginalPriorFactor on the states that stay. Each marginalisation is kept (the consumed factors,
+// the state and the prior it made) for `retention_s` so that a larger window can be restored.
+// This is the smoother the incremental solver is held against: simple and obviously right.
+#include <deque>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include "solver/estimation/estimator_options.h"
+#include "solver/estimation/factor.h"
+#include "solver/time.h"
+
+namespace canyon {
+
+struct SmootherSummary {
+  int iterations = 0;
+  double initial_cost = 0;
+  double final_cost = 0;
+  bool converged = false;
+  int rank_deficiency = 0;      // > 0: the window was not fully determined (priors kept it finite)
+  int marginalized = 0;         // states that left the window in this update
+  int restored = 0;             // states brought back by a larger window
+  std::string error;            // non-empty when the linear solve failed (the estimate was kept)
+};
+
+struct DepartedState {
+  StateKey key;
+  GpsNanos time;
+  VecX value;  // the estimate when it left the window
+};
+
+class WindowSmoother {
+ public:
+  explicit WindowSmoother(SmootherOptions options, double retention_s = std::numeric_limits<double>::infinity());
+
+  // States must be added with increasing keys and non-decreasing times.
+  void addState(StateKey key, GpsNanos time, const VecX& initial);
+  // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
+  void addFactor(FactorPtr factor);
+  // Applies the window (marginalising or restoring states), then optimises the active states.
+  SmootherSummary update();
+
+  // Window length in seconds (infinity = batch). Takes effect at the next update().
+  void setWindow(double seconds) { options_.window_s = seconds; }
+  double window() const { return options_.window_s; }
+  void setMaxIterations(int n) { options_.max_iterations = n; }
+
+  bool isActive(StateKey key) const { return states_.count(key) > 0; }
+  const VecX& value(StateKey key) const { return states_.at(key).value; }
+  GpsNanos time(StateKey key) const { return states_.at(key).time; }
+  std::vector<StateKey> activeKeys() const;
+  StateKey newestKey() const { return states_.rbegin()->first; }
+  bool empty() const { return states_.empty(); }
+  size_t activeFactorCount() const { return factors_.size(); }
+  size_t retainedMarginalizations() const { return history_.size(); }
+  // Marginal covariance of one active state from the window's information at the current estimate.
+  MatX marginalCovariance(StateKey key) const;
+  // States that left the window since the last call, oldest first.
+  std::vector<DepartedState> takeDeparted();
+
+  // Total cost of the active factors at the current estimate.
+  double cost() const;
+
+ private:
+  struct Slot { GpsNanos time; VecX value; };
+  struct Marginalization {
+    StateKey key;
+    Slot slot;
+    std::vector<FactorPtr> consumed;  // the factors that touched the state
+    FactorPtr prior;                  // the marginal prior they became
+  };
+
+  void applyWindow(SmootherSummary& summary);
+  void marginalizeOldest();
+  void restoreNewestMarginalization();
+  void dropExpiredHistory();
+  std::vector<const VecX*> statesOf(const Factor& f, const std::map<StateKey, Slot>& states) const;
+  double costAt(const std::map<StateKey, Slot>& states) const;
+
+  SmootherOptions options_;
+  double retention_s_;
+  std::map<StateKey, Slot> states_;
+  std::vector<FactorPtr> factors_;
+  std::deque<Marginalization> history_;
+  std::vector<DepartedState> departed_;
+};
+
+}  // namespace canyon

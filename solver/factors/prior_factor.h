@@ -1,0 +1,18 @@
+#pragma once
+// Gaussian prior on one whole state: e = x - mean.
+#include "solver/estimation/factor.h"
+
+namespace canyon {
+
+class PriorFactor final : public Factor {
+ public:
+  PriorFactor(StateKey key, VecX mean, MatX sqrt_information);
+  std::string_view type() const override { return "prior"; }
+  void evaluate(const std::vector<const VecX*>& states, VecX& error, std::vector<MatX>* jacobians) const override;
+  const VecX& mean() const { return mean_; }
+
+ private:
+  VecX mean_;
+};
+
+}  // namespace canyon

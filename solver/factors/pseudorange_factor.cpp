@@ -1,0 +1,28 @@
+#include "solver/factors/pseudorange_factor.h"
+
+#include <cmath>
+
+#include "solver/gnss/pseudorange_model.h"
+
+namespace canyon {
+
+PseudorangeFactor::PseudorangeFactor(StateKey key, const SatelliteObservation& obs, double variance)
+    : Factor({key}, MatX::Constant(1, 1, 1.0 / std::sqrt(variance))), obs_(obs),
+      corrected_(correctedPseudorange(obs)) {}
+
+void PseudorangeFactor::evaluate(const std::vector<const VecX*>& states, VecX& error,
+                                 std::vector<MatX>* jacobians) const {
+  const VecX& x = *states[0];
+  const int clock = StateLayout::clockIndex(obs_.system);
+  const RangePrediction p = predictRange(obs_.sat_position, x.segment<3>(StateLayout::kPosition));
+  error.resize(1);
+  error(0) = p.range + x(clock) - corrected_;
+  if (jacobians) {
+    MatX j = MatX::Zero(1, x.size());
+    j.block<1, 3>(0, StateLayout::kPosition) = p.gradient.transpose();
+    j(0, clock) = 1.0;
+    *jacobians = {j};
+  }
+}
+
+}  // namespace canyon

@@ -1,0 +1,120 @@
+// Every factor's analytic Jacobians agree with central differences.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "solver/estimation/process_model.h"
+#include "solver/factors/marginal_prior_factor.h"
+#include "solver/factors/position_fix_factor.h"
+#include "solver/factors/prior_factor.h"
+#include "solver/factors/pseudorange_factor.h"
+#include "solver/factors/transition_factor.h"
+#include "solver/geodesy.h"
+
+namespace canyon {
+namespace {
+
+VecX randomState(Coupling c, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  VecX x(StateLayout::dimension(c));
+  for (int i = 0; i < x.size(); ++i) x(i) = n(rng);
+  x.segment<3>(StateLayout::kPosition) = geodeticToEcef({0.39, 1.99, 20.0}) + Vec3(n(rng), n(rng), n(rng)) * 50.0;
+  x.segment<3>(StateLayout::kVelocity) *= 10.0;
+  if (c == Coupling::Tight) x.segment<kNumSystems>(StateLayout::kClock) *= 1e4;
+  return x;
+}
+
+void expectJacobiansMatch(const Factor& f, const std::vector<const VecX*>& states, double tol) {
+  VecX error;
+  std::vector<MatX> analytic;
+  f.evaluate(states, error, &analytic);
+  const std::vector<MatX> numeric = numericalJacobians(f, states);
+  ASSERT_EQ(analytic.size(), numeric.size());
+  for (size_t k = 0; k < analytic.size(); ++k) {
+    ASSERT_EQ(analytic[k].rows(), numeric[k].rows());
+    ASSERT_EQ(analytic[k].cols(), numeric[k].cols());
+    EXPECT_LT((analytic[k] - numeric[k]).cwiseAbs().maxCoeff(), tol) << f.type() << " block " << k << "\nanalytic\n"
+                                                                        << analytic[k] << "\nnumeric\n" << numeric[k];
+  }
+}
+
+TEST(FactorJacobians, PseudorangeMatchesNumerical) {
+  std::mt19937_64 rng(1);
+  const VecX x = randomState(Coupling::Tight, rng);
+  SatelliteObservation obs;
+  obs.system = GnssSystem::BeiDou;
+  obs.prn = 12;
+  obs.sat_position = Vec3(-1.2e7, 2.1e7, 1.1e7);
+  obs.pseudorange = 2.2e7;
+  PseudorangeFactor f(0, obs, 4.0);
+  expectJacobiansMatch(f, {&x}, 1e-5);
+}
+
+TEST(FactorJacobians, PositionFixMatchesNumerical) {
+  std::mt19937_64 rng(2);
+  const VecX x = randomState(Coupling::Loose, rng);
+  PositionFixFactor f(0, x.head<3>() + Vec3(3, -2, 1), Mat3::Identity() * 25.0);
+  expectJacobiansMatch(f, {&x}, 1e-6);
+}
+
+TEST(FactorJacobians, TransitionWithImuMatchesNumerical) {
+  std::mt19937_64 rng(3);
+  for (Coupling c : {Coupling::Loose, Coupling::Tight}) {
+    const VecX a = randomState(c, rng), b = randomState(c, rng);
+    ImuIncrement inc;
+    inc.valid = true;
+    inc.dt = 1.0;
+    inc.vel_force = Vec3(0.3, -0.1, 9.8);
+    inc.vel_rotation = Mat3::Identity();
+    inc.pos_force = Vec3(0.15, -0.05, 4.9);
+    inc.pos_rotation = Mat3::Identity() * 0.5;
+    TransitionFactor f(0, 1, makeProcessModel(c, inc, a.head<3>(), ProcessNoise{}));
+    expectJacobiansMatch(f, {&a, &b}, 1e-5);
+  }
+}
+
+TEST(FactorJacobians, PriorAndMarginalPriorMatchNumerical) {
+  std::mt19937_64 rng(4);
+  const VecX a = randomState(Coupling::Loose, rng), b = randomState(Coupling::Loose, rng);
+  PriorFactor p(0, b, MatX::Identity(9, 9) * 2.0);
+  expectJacobiansMatch(p, {&a}, 1e-6);
+  MatX m = MatX::Random(18, 18);
+  const MatX h = m.transpose() * m + MatX::Identity(18, 18);
+  MarginalPriorFactor mp({0, 1}, {b, a}, h, VecX::Random(18));
+  expectJacobiansMatch(mp, {&a, &b}, 1e-5);
+}
+
+TEST(MarginalPrior, CostEqualsQuadraticModelUpToConstant) {
+  // cost(x) - cost(x0) = g^T dx + dx^T H dx / 2 for the information H and gradient g it was made from.
+  MatX m = MatX::Random(9, 9);
+  const MatX h = m.transpose() * m + MatX::Identity(9, 9);
+  const VecX g = VecX::Random(9), x0 = VecX::Random(9), x = x0 + VecX::Random(9);
+  MarginalPriorFactor f({0}, {x0}, h, g);
+  const VecX dx = x - x0;
+  EXPECT_NEAR(f.cost({&x}) - f.cost({&x0}), g.dot(dx) + 0.5 * dx.dot(h * dx), 1e-9);
+  EXPECT_EQ(f.regularization(), 0.0);
+}
+
+TEST(ProcessModel, ImuAtRestKeepsVelocityZero) {
+  // An accelerometer at rest measures the reaction to gravity; with gravity added back, a state at
+  // rest stays at rest.
+  const Vec3 p = geodeticToEcef({0.39, 1.99, 0.0});
+  const Vec3 g = normalGravityEcef(p);
+  const Vec3 f_enu = -(enuToEcefRotation(p).transpose() * g);
+  ImuIncrement inc;
+  inc.valid = true;
+  inc.dt = 1.0;
+  inc.vel_force = f_enu;
+  inc.vel_rotation = Mat3::Identity();
+  inc.pos_force = f_enu * 0.5;
+  inc.pos_rotation = Mat3::Identity() * 0.5;
+  const ProcessModel m = makeProcessModel(Coupling::Loose, inc, p, ProcessNoise{});
+  VecX x = VecX::Zero(9);
+  x.head<3>() = p;
+  const VecX next = m.F * x + m.u;
+  EXPECT_LT((next.head<3>() - p).norm(), 1e-9);
+  EXPECT_LT(next.segment<3>(3).norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace canyon

@@ -1,0 +1,22 @@
+#pragma once
+// One record of a canyon log: an IMU sample, a pseudorange epoch (with its satellites), a position
+// fix or a ground-truth point. Each kind keeps its own clock in a log (see docs/log-format.md).
+#include <string_view>
+#include <variant>
+
+#include "solver/measurements.h"
+
+namespace canyon {
+
+using LogRecord = std::variant<ImuSample, PseudorangeEpoch, PositionFix, GroundTruth>;
+
+enum class RecordKind { Imu, Gnss, Fix, Truth };
+constexpr int kNumRecordKinds = 4;
+
+GpsNanos recordTime(const LogRecord& r);
+RecordKind recordKind(const LogRecord& r);
+
+// The tag that starts the record's line in a log: "IMU", "GNSS", "FIX", "TRUTH".
+std::string_view recordTag(RecordKind kind);
+
+}  // namespace canyon

@@ -1,0 +1,60 @@
+#include "idl/codes.h"
+
+namespace canyon::wire {
+
+namespace {
+constexpr std::string_view kEstimatorNames[] = {"ekf-lc", "ekf-tc", "fgo-lc", "fgo-tc"};
+constexpr std::string_view kCommandNames[] = {"get_window", "set_window", "enable", "disable",
+                                              "reset"};
+constexpr int kNumCommands = sizeof(kCommandNames) / sizeof(kCommandNames[0]);
+}  // namespace
+
+// The IDL numbers systems exactly as canyon::GnssSystem does; these guard that.
+static_assert(canyon_v1_SYSTEM_GPS == static_cast<int>(GnssSystem::GPS));
+static_assert(canyon_v1_SYSTEM_GLONASS == static_cast<int>(GnssSystem::GLONASS));
+static_assert(canyon_v1_SYSTEM_GALILEO == static_cast<int>(GnssSystem::Galileo));
+static_assert(canyon_v1_SYSTEM_BEIDOU == static_cast<int>(GnssSystem::BeiDou));
+static_assert(canyon_v1_NUM_SYSTEMS == kNumSystems);
+// kCommandNames is indexed by command code.
+static_assert(canyon_v1_COMMAND_GET_WINDOW == 0 && canyon_v1_COMMAND_SET_WINDOW == 1 &&
+              canyon_v1_COMMAND_ENABLE == 2 && canyon_v1_COMMAND_DISABLE == 3 &&
+              canyon_v1_COMMAND_RESET == 4);
+
+std::uint8_t systemCode(GnssSystem system) { return static_cast<std::uint8_t>(index(system)); }
+
+std::optional<GnssSystem> systemFromCode(std::uint8_t code) {
+  if (code >= kNumSystems) return std::nullopt;
+  return kAllSystems[code];
+}
+
+std::string_view estimatorName(Estimator e) { return kEstimatorNames[code(e)]; }
+
+std::optional<Estimator> estimatorFromName(std::string_view name) {
+  for (Estimator e : kAllEstimators) {
+    if (estimatorName(e) == name) return e;
+  }
+  return std::nullopt;
+}
+
+std::optional<Estimator> estimatorFromCode(std::uint8_t code) {
+  for (Estimator e : kAllEstimators) {
+    if (wire::code(e) == code) return e;
+  }
+  return std::nullopt;
+}
+
+std::string_view commandName(Command c) { return kCommandNames[code(c)]; }
+
+std::optional<Command> commandFromName(std::string_view name) {
+  for (int i = 0; i < kNumCommands; ++i) {
+    if (kCommandNames[i] == name) return static_cast<Command>(i);
+  }
+  return std::nullopt;
+}
+
+std::optional<Command> commandFromCode(std::uint8_t code) {
+  if (code >= kNumCommands) return std::nullopt;
+  return static_cast<Command>(code);
+}
+
+}  // namespace canyon::wire

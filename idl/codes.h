@@ -1,0 +1,42 @@
+#pragma once
+// The octet codes of the wire contract (idl/canyon.idl) as C++ enums, with names for command
+// lines and logs. *FromCode() returns nullopt for a code this build does not know (a newer peer),
+// so the receiver can reject the sample with a reason instead of misreading it.
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "idl/canyon.h"
+#include "solver/gnss/system.h"
+
+namespace canyon::wire {
+
+std::uint8_t systemCode(GnssSystem system);
+std::optional<GnssSystem> systemFromCode(std::uint8_t code);
+
+enum class Estimator : std::uint8_t {
+  EkfLc = canyon_v1_ESTIMATOR_EKF_LC,
+  EkfTc = canyon_v1_ESTIMATOR_EKF_TC,
+  FgoLc = canyon_v1_ESTIMATOR_FGO_LC,
+  FgoTc = canyon_v1_ESTIMATOR_FGO_TC,
+};
+inline constexpr Estimator kAllEstimators[] = {Estimator::EkfLc, Estimator::EkfTc, Estimator::FgoLc,
+                                               Estimator::FgoTc};
+inline std::uint8_t code(Estimator e) { return static_cast<std::uint8_t>(e); }
+std::string_view estimatorName(Estimator e);  // "ekf-lc", "ekf-tc", "fgo-lc", "fgo-tc"
+std::optional<Estimator> estimatorFromName(std::string_view name);
+std::optional<Estimator> estimatorFromCode(std::uint8_t code);  // not ESTIMATOR_ALL
+
+enum class Command : std::uint8_t {
+  GetWindow = canyon_v1_COMMAND_GET_WINDOW,
+  SetWindow = canyon_v1_COMMAND_SET_WINDOW,
+  Enable = canyon_v1_COMMAND_ENABLE,
+  Disable = canyon_v1_COMMAND_DISABLE,
+  Reset = canyon_v1_COMMAND_RESET,
+};
+inline std::uint8_t code(Command c) { return static_cast<std::uint8_t>(c); }
+std::string_view commandName(Command c);  // "get_window", "set_window", "enable", "disable", "reset"
+std::optional<Command> commandFromName(std::string_view name);
+std::optional<Command> commandFromCode(std::uint8_t code);
+
+}  // namespace canyon::wire

@@ -19,10 +19,12 @@ class Section {
  public:
   Section(const YAML::Node& node, std::string path, const std::string& source)
       : node_(node), path_(std::move(path)), source_(source) {
-    if (node_ && !node_.IsMap()) fail(path_, "must be a map");
+    // An absent key (undefined) or an empty value (null) leaves every default in place.
+    present_ = node_.IsDefined() && !node_.IsNull();
+    if (present_ && !node_.IsMap()) fail(path_, "must be a map");
   }
   ~Section() noexcept(false) {
-    if (!node_ || std::uncaught_exceptions() > 0) return;
+    if (!present_ || std::uncaught_exceptions() > 0) return;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
       if (!known_.count(key)) fail(path_ + key, "unknown key");
@@ -30,33 +32,33 @@ class Section {
   }
   void number(const std::string& key, double& out, double scale = 1.0, bool positive = false) {
     known_[key] = true;
-    if (!node_ || !node_[key]) return;
+    if (!has(key)) return;
     double v;
-    try { v = node_[key].as<double>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be a number"); }
+    try { v = lookup(key).as<double>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be a number"); }
     if (!std::isfinite(v) && !(key == "window_s" && v > 0)) fail(path_ + key, "must be finite");
     if (positive && !(v > 0)) fail(path_ + key, "must be positive");
     out = v * scale;
   }
   void integer(const std::string& key, int& out) {
     known_[key] = true;
-    if (!node_ || !node_[key]) return;
-    try { out = node_[key].as<int>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be an integer"); }
+    if (!has(key)) return;
+    try { out = lookup(key).as<int>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be an integer"); }
     if (out < 1) fail(path_ + key, "must be at least 1");
   }
   void boolean(const std::string& key, bool& out) {
     known_[key] = true;
-    if (!node_ || !node_[key]) return;
-    try { out = node_[key].as<bool>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be true or false"); }
+    if (!has(key)) return;
+    try { out = lookup(key).as<bool>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be true or false"); }
   }
   std::string text(const std::string& key) {
     known_[key] = true;
-    if (!node_ || !node_[key]) return {};
-    try { return node_[key].as<std::string>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be a string"); }
+    if (!has(key)) return {};
+    try { return lookup(key).as<std::string>(); } catch (const YAML::Exception&) { fail(path_ + key, "must be a string"); }
     return {};
   }
   YAML::Node child(const std::string& key) {
     known_[key] = true;
-    return node_ ? node_[key] : YAML::Node();
+    return has(key) ? lookup(key) : YAML::Node(YAML::NodeType::Undefined);
   }
   [[noreturn]] void fail(const std::string& key, const std::string& why) const {
     throw std::runtime_error(source_ + ": " + key + ": " + why);
@@ -64,7 +66,12 @@ class Section {
   const std::string& path() const { return path_; }
 
  private:
+  bool has(const std::string& key) const { return present_ && lookup(key).IsDefined(); }
+  // Const lookup: a non-const operator[] would insert the key.
+  YAML::Node lookup(const std::string& key) const { return static_cast<const YAML::Node&>(node_)[key]; }
+
   YAML::Node node_;
+  bool present_ = false;
   std::string path_;
   const std::string& source_;
   std::map<std::string, bool> known_;
@@ -94,6 +101,7 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
   if (root.IsNull()) return o;
   Section top(root, "", source);
   top.boolean("use_imu", o.use_imu);
+  top.number("retention_s", o.retention_s, 1.0, true);
   {
     Section s(top.child("process"), "process.", source);
     s.number("position_sigma", o.process.position_sigma, 1.0, true);
@@ -148,10 +156,19 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
         }
       }
     }
+    const std::string backend = s.text("backend");
+    if (backend == "reference") o.smoother.backend = SmootherBackend::Reference;
+    else if (backend == "incremental") o.smoother.backend = SmootherBackend::Incremental;
+    else if (!backend.empty()) s.fail("smoother.backend", "must be reference or incremental");
     s.integer("max_iterations", o.smoother.max_iterations);
     s.boolean("levenberg_marquardt", o.smoother.levenberg_marquardt);
     s.number("initial_lambda", o.smoother.initial_lambda, 1.0, true);
     s.number("step_tolerance", o.smoother.step_tolerance, 1.0, true);
+    s.number("relinearize_threshold", o.smoother.relinearize_threshold, 1.0, true);
+    s.integer("refactor_every", o.smoother.refactor_every);
+    s.number("wildfire_threshold", o.smoother.wildfire_threshold);
+    if (o.smoother.wildfire_threshold < 0) s.fail("smoother.wildfire_threshold", "must be >= 0 (0: full back-substitution)");
+    s.number("reweight_tolerance", o.smoother.reweight_tolerance, 1.0, true);
     const std::string solver = s.text("linear_solver");
     if (solver == "qr") o.smoother.linear_solver = LinearSolverKind::QR;
     else if (solver == "cholesky" || solver.empty()) o.smoother.linear_solver = LinearSolverKind::Cholesky;

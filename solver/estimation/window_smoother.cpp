@@ -50,6 +50,24 @@ double WindowSmoother::costAt(const std::map<StateKey, Slot>& states) const {
 
 double WindowSmoother::cost() const { return costAt(states_); }
 
+Linearization WindowSmoother::linearizeFactor(const FactorPtr& f) {
+  const std::vector<const VecX*> x = statesOf(*f, states_);
+  if (options_.relinearize_every_iteration) return f->linearize(x);
+  auto it = linearizations_.find(f.get());
+  bool fresh = it == linearizations_.end();
+  for (size_t i = 0; !fresh && i < x.size(); ++i)
+    fresh = (*x[i] - it->second.point[i]).lpNorm<Eigen::Infinity>() > options_.relinearize_threshold;
+  if (fresh) {
+    CachedLinearization c{f->linearize(x), {}};
+    for (const VecX* v : x) c.point.push_back(*v);
+    it = linearizations_.insert_or_assign(f.get(), std::move(c)).first;
+    return it->second.lin;
+  }
+  Linearization moved = it->second.lin;
+  for (size_t i = 0; i < x.size(); ++i) moved.residual += moved.jacobians[i] * (*x[i] - it->second.point[i]);
+  return moved;
+}
+
 void WindowSmoother::marginalizeOldest() {
   const StateKey oldest = states_.begin()->first;
   Marginalization m{oldest, states_.begin()->second, {}, nullptr};
@@ -78,7 +96,7 @@ void WindowSmoother::marginalizeOldest() {
     MatX h = MatX::Zero(n, n);
     VecX b = VecX::Zero(n);
     for (const FactorPtr& f : m.consumed) {
-      const Linearization lin = f->linearize(statesOf(*f, states_));
+      const Linearization lin = linearizeFactor(f);
       const auto& keys = f->keys();
       for (size_t i = 0; i < keys.size(); ++i) {
         const MatX& ji = lin.jacobians[i];
@@ -100,6 +118,7 @@ void WindowSmoother::marginalizeOldest() {
     m.prior = std::make_shared<MarginalPriorFactor>(keys, x0, schur, grad);
     factors_.push_back(m.prior);
   }
+  for (const FactorPtr& f : m.consumed) linearizations_.erase(f.get());
   departed_.push_back({oldest, m.slot.time, m.slot.value});
   states_.erase(states_.begin());
   history_.push_back(std::move(m));
@@ -109,6 +128,7 @@ void WindowSmoother::restoreNewestMarginalization() {
   Marginalization m = std::move(history_.back());
   history_.pop_back();
   if (m.prior) {
+    linearizations_.erase(m.prior.get());
     auto it = std::find(factors_.begin(), factors_.end(), m.prior);
     if (it != factors_.end()) factors_.erase(it);
   }
@@ -157,7 +177,7 @@ SmootherSummary WindowSmoother::update() {
   for (int it = 0; it < options_.max_iterations; ++it) {
     SparseLeastSquares system(n);
     for (const FactorPtr& f : factors_) {
-      const Linearization lin = f->linearize(statesOf(*f, states_));
+      const Linearization lin = linearizeFactor(f);
       std::vector<int> cols;
       for (StateKey k : f->keys()) cols.push_back(offset[k]);
       system.addRows(lin.residual, cols, lin.jacobians);

@@ -12,55 +12,39 @@
 
 #include "solver/estimation/estimator_options.h"
 #include "solver/estimation/factor.h"
+#include "solver/estimation/smoother.h"
 #include "solver/time.h"
 
 namespace canyon {
 
-struct SmootherSummary {
-  int iterations = 0;
-  double initial_cost = 0;
-  double final_cost = 0;
-  bool converged = false;
-  int rank_deficiency = 0;      // > 0: the window was not fully determined (priors kept it finite)
-  int marginalized = 0;         // states that left the window in this update
-  int restored = 0;             // states brought back by a larger window
-  std::string error;            // non-empty when the linear solve failed (the estimate was kept)
-};
-
-struct DepartedState {
-  StateKey key;
-  GpsNanos time;
-  VecX value;  // the estimate when it left the window
-};
-
-class WindowSmoother {
+class WindowSmoother final : public Smoother {
  public:
   explicit WindowSmoother(SmootherOptions options, double retention_s = std::numeric_limits<double>::infinity());
 
   // States must be added with increasing keys and non-decreasing times.
-  void addState(StateKey key, GpsNanos time, const VecX& initial);
+  void addState(StateKey key, GpsNanos time, const VecX& initial) override;
   // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
-  void addFactor(FactorPtr factor);
+  void addFactor(FactorPtr factor) override;
   // Applies the window (marginalising or restoring states), then optimises the active states.
-  SmootherSummary update();
+  SmootherSummary update() override;
 
   // Window length in seconds (infinity = batch). Takes effect at the next update().
-  void setWindow(double seconds) { options_.window_s = seconds; }
-  double window() const { return options_.window_s; }
+  void setWindow(double seconds) override { options_.window_s = seconds; }
+  double window() const override { return options_.window_s; }
   void setMaxIterations(int n) { options_.max_iterations = n; }
 
-  bool isActive(StateKey key) const { return states_.count(key) > 0; }
-  const VecX& value(StateKey key) const { return states_.at(key).value; }
-  GpsNanos time(StateKey key) const { return states_.at(key).time; }
-  std::vector<StateKey> activeKeys() const;
-  StateKey newestKey() const { return states_.rbegin()->first; }
-  bool empty() const { return states_.empty(); }
-  size_t activeFactorCount() const { return factors_.size(); }
+  bool isActive(StateKey key) const override { return states_.count(key) > 0; }
+  const VecX& value(StateKey key) const override { return states_.at(key).value; }
+  GpsNanos time(StateKey key) const override { return states_.at(key).time; }
+  std::vector<StateKey> activeKeys() const override;
+  StateKey newestKey() const override { return states_.rbegin()->first; }
+  bool empty() const override { return states_.empty(); }
+  size_t activeFactorCount() const override { return factors_.size(); }
   size_t retainedMarginalizations() const { return history_.size(); }
   // Marginal covariance of one active state from the window's information at the current estimate.
-  MatX marginalCovariance(StateKey key) const;
+  MatX marginalCovariance(StateKey key) const override;
   // States that left the window since the last call, oldest first.
-  std::vector<DepartedState> takeDeparted();
+  std::vector<DepartedState> takeDeparted() override;
 
   // Total cost of the active factors at the current estimate.
   double cost() const;
@@ -79,6 +63,9 @@ class WindowSmoother {
   void restoreNewestMarginalization();
   void dropExpiredHistory();
   std::vector<const VecX*> statesOf(const Factor& f, const std::map<StateKey, Slot>& states) const;
+  // The factor's linearisation at the current estimate: fresh, or the cached one moved along its
+  // Jacobians when no state of the factor left relinearize_threshold (relinearize_every_iteration off).
+  Linearization linearizeFactor(const FactorPtr& f);
   double costAt(const std::map<StateKey, Slot>& states) const;
 
   SmootherOptions options_;
@@ -87,6 +74,8 @@ class WindowSmoother {
   std::vector<FactorPtr> factors_;
   std::deque<Marginalization> history_;
   std::vector<DepartedState> departed_;
+  struct CachedLinearization { Linearization lin; std::vector<VecX> point; };
+  std::map<const Factor*, CachedLinearization> linearizations_;
 };
 
 }  // namespace canyon

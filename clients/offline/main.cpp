@@ -1,0 +1,120 @@
+// canyon-offline: runs the paper's four GNSS/INS integrations on a canonical log (no DDS) and
+// prints Table 2 (real-time and smoothed) and, on request, the FGO window sweep of Fig. 8.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "solver/estimation/estimator_options.h"
+#include "solver/evaluation/comparison.h"
+#include "solver/evaluation/offline_run.h"
+#include "solver/log/log_reader.h"
+
+namespace {
+
+std::optional<double> parseWindow(const std::string& text) {
+  if (text == "batch") return std::numeric_limits<double>::infinity();
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && v >= 0) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace canyon;
+  CLI::App app{"canyon-offline: run EKF-LC, EKF-TC, FGO-LC and FGO-TC on a canonical log and compare them "
+               "against its ground truth (the paper's Table 2 and Fig. 8)."};
+  std::string log_path, config_path, window_text, sweep_text;
+  std::vector<std::string> estimator_names;
+  bool fixed_only = false, quiet_issues = false;
+  app.add_option("log", log_path, "canonical log (see docs/log-format.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("-c,--config", config_path, "estimator config (YAML, see config/canyon.yaml); defaults are the paper's")
+      ->check(CLI::ExistingFile);
+  app.add_option("-e,--estimators", estimator_names, "estimators to run: ekf-lc ekf-tc fgo-lc fgo-tc (default: all)")
+      ->delimiter(',');
+  app.add_option("-w,--window", window_text, "FGO window in seconds, or 'batch' (overrides the config)");
+  app.add_option("--sweep", sweep_text, "FGO-TC window sweep, e.g. 1,5,10,30,batch (Fig. 8)");
+  app.add_flag("--fixed-only", fixed_only, "evaluate only against truth points marked fixed (RTK fix)");
+  app.add_flag("--quiet-issues", quiet_issues, "do not list the log's rejected lines (the count is still printed)");
+  CLI11_PARSE(app, argc, argv);
+
+  EstimatorOptions options;
+  try {
+    if (!config_path.empty()) options = loadEstimatorOptions(config_path);
+  } catch (const std::exception& e) {
+    std::cerr << "canyon-offline: " << e.what() << "\n";
+    return 2;
+  }
+  OfflineRunOptions run_options;
+  if (!estimator_names.empty()) {
+    run_options.estimators.clear();
+    for (const std::string& n : estimator_names) {
+      const auto k = parseEstimatorKind(n);
+      if (!k) { std::cerr << "canyon-offline: --estimators: unknown estimator '" << n << "'\n"; return 2; }
+      run_options.estimators.push_back(*k);
+    }
+  }
+  if (!window_text.empty()) {
+    run_options.window_s = parseWindow(window_text);
+    if (!run_options.window_s) { std::cerr << "canyon-offline: --window: expected seconds >= 0 or 'batch'\n"; return 2; }
+  }
+  std::vector<double> sweep;
+  if (!sweep_text.empty()) {
+    std::stringstream ss(sweep_text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      const auto w = parseWindow(item);
+      if (!w) { std::cerr << "canyon-offline: --sweep: '" << item << "' is not seconds >= 0 or 'batch'\n"; return 2; }
+      sweep.push_back(*w);
+    }
+  }
+
+  const Log log = readLogFile(log_path);
+  int errors = 0;
+  for (const LogIssue& issue : log.issues) {
+    if (issue.severity == IssueSeverity::Error) ++errors;
+    if (!quiet_issues) std::cerr << describe(issue) << "\n";
+  }
+  if (log.records.empty()) { std::cerr << "canyon-offline: " << log_path << ": no usable records\n"; return 1; }
+  std::cerr << fmt::format("{}: {} records, {} rejected lines, {} warnings\n", log_path, log.records.size(), errors,
+                           log.issues.size() - errors);
+
+  const OfflineRun run = runOffline(log.records, options, run_options);
+  if (run.truth.empty()) { std::cerr << "canyon-offline: the log has no TRUTH records to evaluate against\n"; return 1; }
+  std::vector<ComparisonColumn> realtime, smoothed;
+  for (const EstimatorRun& r : run.runs) {
+    if (!r.refused.empty())
+      std::cerr << fmt::format("{}: {} epochs not processed (first: {})\n", estimatorName(r.kind), r.refused.size(),
+                               r.refused.front());
+    std::string label(estimatorName(r.kind));
+    if (isFactorGraph(r.kind)) label += " " + windowLabel(r.window_s);
+    realtime.push_back(evaluateRun(r, run.truth, EstimateKind::RealTime, fixed_only, label));
+    if (isFactorGraph(r.kind)) smoothed.push_back(evaluateRun(r, run.truth, EstimateKind::Smoothed, fixed_only, label));
+  }
+  std::cout << formatComparison("Real-time estimates (newest state at each epoch), 2D error in ENU:", realtime) << "\n";
+  if (!smoothed.empty())
+    std::cout << formatComparison("Smoothed FGO estimates (each state's final value), 2D error in ENU:", smoothed)
+              << "\n";
+
+  if (!sweep.empty()) {
+    std::vector<ComparisonColumn> sweep_rt, sweep_sm;
+    for (double w : sweep) {
+      OfflineRunOptions o;
+      o.estimators = {EstimatorKind::FgoTc};
+      o.window_s = w;
+      const OfflineRun r = runOffline(log.records, options, o);
+      sweep_rt.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::RealTime, fixed_only, windowLabel(w)));
+      sweep_sm.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::Smoothed, fixed_only, windowLabel(w)));
+    }
+    std::cout << formatComparison("FGO-TC window sweep, real-time estimates:", sweep_rt) << "\n";
+    std::cout << formatComparison("FGO-TC window sweep, smoothed estimates:", sweep_sm) << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,48 @@
+# canyon estimator configuration. Every key is optional; the values below are the defaults, which
+# are the paper's (Wen et al., Table 1, (11), (24), (29)) where the paper gives one.
+# Process noise is per sqrt(second): at the paper's 1 Hz epochs the per-epoch sigma is the paper's.
+
+use_imu: true                 # false: constant-velocity motion model only
+retention_s: 600              # marginalised history kept so that the window can grow back
+
+process:
+  position_sigma: 0.3         # m/sqrt(s), motion model (24)
+  accel_bias_sigma: 0.01      # m/s^2/sqrt(s), accelerometer bias random walk (24)
+  ins_velocity_sigma: 0.15    # m/s/sqrt(s), INS factor (29)
+  no_imu_velocity_sigma: 1.0  # m/s/sqrt(s), constant velocity when no IMU is usable
+  clock_sigma: 1.0            # m/sqrt(s), receiver clock bias random walk (per constellation)
+  clock_drift_sigma: 0.5      # m/s/sqrt(s), common receiver clock drift random walk
+
+initial:
+  position_sigma: 30          # m, around the first GNSS solution
+  velocity_sigma: 10          # m/s, around zero
+  accel_bias_sigma: 0.1       # m/s^2
+  clock_sigma: 100            # m, around the first single-point clocks
+  absent_clock_sigma: 1000    # m, a constellation not seen in the first epoch
+  clock_drift_sigma: 100      # m/s
+
+gnss:
+  s_uere: 10                  # m, (11): R = (HDOP * s_UERE)^2 I
+  use_fix_covariance: false   # true: a fix's own covariance replaces (11) when it has one
+  min_elevation_deg: 0        # pseudoranges below are not used
+  pseudorange_loss: {kind: none, scale: 1.345}   # none | huber | cauchy, scale in sigma units
+  fix_loss: {kind: none, scale: 1.345}
+  weighting:                  # (17) with Table 1, as a variance factor: sigma^2 = sigma0^2 f(el, C/N0)
+    enabled: true
+    sigma0: 1.0               # m
+    T: 45                     # dB-Hz
+    F: 10                     # dB-Hz
+    A: 30
+    a: 32
+    min_elevation_deg: 5      # elevations below are clamped here in f (keeps 1/sin^2 finite)
+
+imu:
+  max_gap_s: 0.1              # a longer stretch without IMU samples falls back to constant velocity
+
+smoother:
+  window: batch               # seconds, or batch (unbounded)
+  max_iterations: 10          # Gauss-Newton / Levenberg-Marquardt iterations per epoch
+  levenberg_marquardt: true
+  initial_lambda: 1.0e-5
+  step_tolerance: 1.0e-4
+  linear_solver: cholesky     # cholesky (CHOLMOD) | qr (SPQR)

@@ -1,0 +1,59 @@
+#pragma once
+// What the factor-graph estimators need from a smoother: states and factors in, a window that can
+// change between updates, estimates and covariances out. The reference WindowSmoother (re-solve
+// per epoch) and the incremental smoother both provide it, so they can be held against each other.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "solver/estimation/factor.h"
+#include "solver/time.h"
+
+namespace canyon {
+
+struct SmootherSummary {
+  int iterations = 0;
+  double initial_cost = 0;
+  double final_cost = 0;
+  bool converged = false;
+  int rank_deficiency = 0;      // > 0: the window was not fully determined (priors kept it finite)
+  int marginalized = 0;         // states that left the window in this update
+  int restored = 0;             // states brought back by a larger window
+  int relinearized = 0;         // factors relinearised (incremental smoother)
+  std::string error;            // non-empty when the linear solve failed (the estimate was kept)
+};
+
+struct DepartedState {
+  StateKey key;
+  GpsNanos time;
+  VecX value;  // the estimate when it left the window
+};
+
+class Smoother {
+ public:
+  virtual ~Smoother() = default;
+  // States must be added with increasing keys and non-decreasing times.
+  virtual void addState(StateKey key, GpsNanos time, const VecX& initial) = 0;
+  // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
+  virtual void addFactor(FactorPtr factor) = 0;
+  // Applies the window (marginalising or restoring states), then optimises the active states.
+  virtual SmootherSummary update() = 0;
+
+  // Window length in seconds (infinity = batch). Takes effect at the next update().
+  virtual void setWindow(double seconds) = 0;
+  virtual double window() const = 0;
+
+  virtual bool isActive(StateKey key) const = 0;
+  virtual const VecX& value(StateKey key) const = 0;
+  virtual GpsNanos time(StateKey key) const = 0;
+  virtual std::vector<StateKey> activeKeys() const = 0;
+  virtual StateKey newestKey() const = 0;
+  virtual bool empty() const = 0;
+  virtual size_t activeFactorCount() const = 0;
+  // Marginal covariance of one active state at the current estimate.
+  virtual MatX marginalCovariance(StateKey key) const = 0;
+  // States that left the window since the last call, oldest first.
+  virtual std::vector<DepartedState> takeDeparted() = 0;
+};
+
+}  // namespace canyon

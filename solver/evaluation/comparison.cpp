@@ -1,0 +1,48 @@
+#include "solver/evaluation/comparison.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace canyon {
+
+ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTruth>& truth, EstimateKind kind,
+                             bool fixed_only, std::string label) {
+  const auto& estimates = kind == EstimateKind::RealTime ? run.realtime : run.smoothed;
+  std::vector<double> errors;
+  for (const EpochError& e : horizontalErrors(positionsOf(estimates), truth, fixed_only)) errors.push_back(e.horizontal);
+  ComparisonColumn c;
+  c.label = label.empty() ? std::string(estimatorName(run.kind)) : std::move(label);
+  c.stats = computeStatistics(std::move(errors));
+  c.seconds = run.seconds;
+  c.epochs = run.epochs;
+  return c;
+}
+
+std::string windowLabel(double window_s) {
+  if (!std::isfinite(window_s)) return "batch";
+  return fmt::format("{:g} s", window_s);
+}
+
+std::string formatComparison(const std::string& title, const std::vector<ComparisonColumn>& columns) {
+  constexpr int kLabel = 14, kCell = 14;
+  std::string out = title + "\n";
+  out += fmt::format("{:<{}}", "", kLabel);
+  for (const auto& c : columns) out += fmt::format("{:>{}}", c.label, kCell);
+  out += "\n";
+  auto row = [&](const char* name, auto value) {
+    out += fmt::format("{:<{}}", name, kLabel);
+    for (const auto& c : columns) out += fmt::format("{:>{}}", value(c), kCell);
+    out += "\n";
+  };
+  row("2D mean", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.mean); });
+  row("2D std", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.std); });
+  row("2D RMS", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.rms); });
+  row("2D 95%", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.p95); });
+  row("2D max", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.max); });
+  row("epochs", [](const ComparisonColumn& c) { return fmt::format("{}", c.stats.count); });
+  row("used time", [](const ComparisonColumn& c) { return fmt::format("{:.3f} s", c.seconds); });
+  return out;
+}
+
+}  // namespace canyon

@@ -1,0 +1,86 @@
+#include "solver/evaluation/offline_run.h"
+
+#include <chrono>
+#include <memory>
+
+namespace canyon {
+
+const EstimatorRun* OfflineRun::find(EstimatorKind k) const {
+  for (const EstimatorRun& r : runs)
+    if (r.kind == k) return &r;
+  return nullptr;
+}
+
+std::vector<TimedPosition> positionsOf(const std::vector<StateEstimate>& estimates) {
+  std::vector<TimedPosition> out;
+  out.reserve(estimates.size());
+  for (const StateEstimate& e : estimates) out.push_back({e.time, e.state.segment<3>(StateLayout::kPosition)});
+  return out;
+}
+
+OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOptions& options,
+                      const OfflineRunOptions& run_options, const EpochObserver& observer) {
+  OfflineRun out;
+  std::vector<std::unique_ptr<Estimator>> estimators;
+  std::vector<int> offered;
+  for (EstimatorKind k : run_options.estimators) {
+    estimators.push_back(Estimator::create(k, options));
+    if (run_options.window_s) estimators.back()->setWindow(*run_options.window_s);
+    EstimatorRun run;
+    run.kind = k;
+    out.runs.push_back(std::move(run));
+    offered.push_back(0);
+  }
+  using Clock = std::chrono::steady_clock;
+
+  auto process = [&](size_t i, const EpochResult& r) {
+    EstimatorRun& run = out.runs[i];
+    if (!r.accepted) { run.refused.push_back(r.reason); return; }
+    ++run.epochs;
+    run.realtime.push_back(r.newest);
+    run.residuals.push_back(r.residuals);
+    for (const StateEstimate& d : r.departed) run.smoothed.push_back(d);
+    if (observer) observer(run.kind, r);
+  };
+  auto applyChanges = [&](size_t i) {
+    if (!isFactorGraph(out.runs[i].kind)) return;
+    for (const WindowChange& c : run_options.window_changes)
+      if (c.before_epoch == offered[i]) estimators[i]->setWindow(c.window_s);
+  };
+
+  for (const LogRecord& record : records) {
+    if (const auto* truth = std::get_if<GroundTruth>(&record)) { out.truth.push_back(*truth); continue; }
+    for (size_t i = 0; i < estimators.size(); ++i) {
+      Estimator& e = *estimators[i];
+      const auto start = Clock::now();
+      if (const auto* imu = std::get_if<ImuSample>(&record)) {
+        e.addImu(*imu);
+      } else if (const auto* epoch = std::get_if<PseudorangeEpoch>(&record)) {
+        if (e.coupling() == Coupling::Tight) {
+          applyChanges(i);
+          ++offered[i];
+          process(i, e.addPseudoranges(*epoch));
+        }
+      } else if (const auto* fix = std::get_if<PositionFix>(&record)) {
+        if (e.coupling() == Coupling::Loose) {
+          applyChanges(i);
+          ++offered[i];
+          process(i, e.addFix(*fix));
+        }
+      }
+      out.runs[i].seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    }
+  }
+  for (size_t i = 0; i < estimators.size(); ++i) {
+    EstimatorRun& run = out.runs[i];
+    run.window_s = estimators[i]->window();
+    if (isFactorGraph(run.kind)) {
+      for (const StateEstimate& s : estimators[i]->heldStates()) run.smoothed.push_back(s);
+    } else {
+      run.smoothed = run.realtime;
+    }
+  }
+  return out;
+}
+
+}  // namespace canyon

@@ -1,0 +1,56 @@
+#pragma once
+// Runs estimators over a time-ordered record stream, the way the server does, and keeps what
+// the evaluation needs: the real-time estimate of every epoch (newest state when it was solved),
+// the smoothed estimate of every state (its value when it left the window, or at the end of the
+// run) and per-epoch residuals and processing time.
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/estimation/estimator.h"
+#include "solver/evaluation/error_statistics.h"
+#include "solver/log/log_record.h"
+
+namespace canyon {
+
+struct EstimatorRun {
+  EstimatorKind kind;
+  double window_s = 0;                    // window in force at the end (FGO)
+  std::vector<StateEstimate> realtime;    // newest state at each processed epoch
+  std::vector<StateEstimate> smoothed;    // final estimate of every state (FGO); equals realtime for the EKF
+  std::vector<EpochResiduals> residuals;  // at the real-time estimate, one per processed epoch
+  std::vector<std::string> refused;       // reasons of epochs that were not processed
+  double seconds = 0;                     // processing time of all epochs (IMU buffering included)
+  int epochs = 0;
+};
+
+// A window change to apply before the epoch with this index (0-based count of epochs offered to
+// the estimator), for reproducing a runtime change offline.
+struct WindowChange {
+  int before_epoch = 0;
+  double window_s = 0;
+};
+
+struct OfflineRunOptions {
+  std::vector<EstimatorKind> estimators{std::begin(kAllEstimators), std::end(kAllEstimators)};
+  std::optional<double> window_s;           // overrides options.smoother.window_s for the FGOs
+  std::vector<WindowChange> window_changes; // applied to the FGOs
+};
+
+struct OfflineRun {
+  std::vector<EstimatorRun> runs;           // in OfflineRunOptions::estimators order
+  std::vector<GroundTruth> truth;
+  const EstimatorRun* find(EstimatorKind k) const;
+};
+
+// Called after each processed epoch (for progress or streaming comparisons).
+using EpochObserver = std::function<void(EstimatorKind, const EpochResult&)>;
+
+OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOptions& options,
+                      const OfflineRunOptions& run_options, const EpochObserver& observer = {});
+
+std::vector<TimedPosition> positionsOf(const std::vector<StateEstimate>& estimates);
+
+}  // namespace canyon

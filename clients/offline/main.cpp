@@ -1,15 +1,19 @@
 // canyon-offline: runs the paper's four GNSS/INS integrations on a canonical log (no DDS) and
-// prints Table 2 (real-time and smoothed) and, on request, the FGO window sweep of Fig. 8.
+// prints Table 2 (real-time and smoothed) and, on request, the FGO window sweep of Fig. 8. With
+// --record it also writes the run as a recording (docs/recording-format.md) for canyon-eval.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <map>
 
 #include "solver/estimation/estimator_options.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/offline_run.h"
+#include "solver/evaluation/recorded_runs.h"
+#include "solver/evaluation/recording_writer.h"
 #include "solver/log/log_reader.h"
 
 namespace {
@@ -31,7 +35,7 @@ int main(int argc, char** argv) {
   using namespace canyon;
   CLI::App app{"canyon-offline: run EKF-LC, EKF-TC, FGO-LC and FGO-TC on a canonical log and compare them "
                "against its ground truth (the paper's Table 2 and Fig. 8)."};
-  std::string log_path, config_path, window_text, sweep_text;
+  std::string log_path, config_path, window_text, sweep_text, record_dir;
   std::vector<std::string> estimator_names;
   bool fixed_only = false, quiet_issues = false;
   app.add_option("log", log_path, "canonical log (see docs/log-format.md)")->required()->check(CLI::ExistingFile);
@@ -42,6 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("-w,--window", window_text, "FGO window in seconds, or 'batch' (overrides the config)");
   app.add_option("--sweep", sweep_text, "FGO-TC window sweep, e.g. 1,5,10,30,batch (Fig. 8)");
   app.add_flag("--fixed-only", fixed_only, "evaluate only against truth points marked fixed (RTK fix)");
+  app.add_option("--record", record_dir,
+                 "also write the run as a recording in this directory for canyon-eval (docs/recording-format.md); "
+                 "an earlier recording there is replaced");
   app.add_flag("--quiet-issues", quiet_issues, "do not list the log's rejected lines (the count is still printed)");
   CLI11_PARSE(app, argc, argv);
 
@@ -86,7 +93,9 @@ int main(int argc, char** argv) {
   std::cerr << fmt::format("{}: {} records, {} rejected lines, {} warnings\n", log_path, log.records.size(), errors,
                            log.issues.size() - errors);
 
-  const OfflineRun run = runOffline(log.records, options, run_options);
+  std::map<EstimatorKind, std::vector<double>> epoch_seconds;  // for the recording's latencies
+  const OfflineRun run = runOffline(log.records, options, run_options,
+                                    [&](EstimatorKind k, const EpochResult& r) { epoch_seconds[k].push_back(r.seconds); });
   if (run.truth.empty()) { std::cerr << "canyon-offline: the log has no TRUTH records to evaluate against\n"; return 1; }
   std::vector<ComparisonColumn> realtime, smoothed;
   for (const EstimatorRun& r : run.runs) {
@@ -102,6 +111,22 @@ int main(int argc, char** argv) {
   if (!smoothed.empty())
     std::cout << formatComparison("Smoothed FGO estimates (each state's final value), 2D error in ENU:", smoothed)
               << "\n";
+
+  if (!record_dir.empty()) {
+    try {
+      RunRecordingOptions recording_options;
+      recording_options.epoch_seconds = std::move(epoch_seconds);
+      RecordingWriterOptions writer_options;
+      writer_options.replace_existing = true;
+      RecordingWriter writer(record_dir, writer_options);
+      writer.write(recordingOf(run, log.records, recording_options));
+      writer.close();
+      std::cerr << "recording written to " << record_dir << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "canyon-offline: --record: " << e.what() << "\n";
+      return 1;
+    }
+  }
 
   if (!sweep.empty()) {
     std::vector<ComparisonColumn> sweep_rt, sweep_sm;

@@ -12,6 +12,11 @@
 #include "solver/gnss/weighting.h"
 
 namespace canyon {
+namespace {
+// Before the first epoch only this much IMU is kept: the first interval needs just the sample at
+// or before the first state, and a stream without usable GNSS must not grow memory for ever.
+constexpr GpsNanos kImuKeptBeforeInitialization = 10 * kNanosPerSecond;
+}  // namespace
 
 std::string_view estimatorName(EstimatorKind k) {
   switch (k) {
@@ -42,7 +47,22 @@ bool Estimator::addImu(const ImuSample& s, std::string* why) {
   if (!imu_.empty() && s.time <= imu_.back().time) return fail("IMU sample time is not after the previous sample");
   if (initialized_ && s.time < last_epoch_time_) return fail("IMU sample is older than the last processed epoch");
   if (options_.use_imu) imu_.push_back(s);
+  if (!initialized_) pruneImu(s.time - kImuKeptBeforeInitialization);
   return true;
+}
+
+bool Estimator::insertEpoch(GpsNanos, const std::vector<FactorPtr>&, EpochResult&, std::string* why) {
+  *why = "an EKF cannot use an epoch older than its current state";
+  return false;
+}
+
+ProcessModel Estimator::transitionBetween(GpsNanos t0, GpsNanos t1, const Vec3& anchor) const {
+  return makeProcessModel(coupling(), integrateImu(imu_, t0, t1, options_.imu), anchor, options_.process);
+}
+
+std::optional<GpsNanos> Estimator::oldestBufferedImu() const {
+  if (imu_.empty()) return std::nullopt;
+  return imu_.front().time;
 }
 
 void Estimator::pruneImu(GpsNanos before) {
@@ -88,6 +108,8 @@ EpochResiduals Estimator::residualsAt(const VecX& state, const std::vector<Facto
     } else if (dynamic_cast<const PositionFixFactor*>(f.get())) {
       r.fix = -error.head<3>();
       r.lc_norm = r.fix.norm();
+      const Mat3 w = f->sqrtInformation().topLeftCorner<3, 3>();
+      r.fix_covariance = (w.transpose() * w).inverse();
     }
   }
   if (!r.satellites.empty()) r.tc_mean = sum / static_cast<double>(r.satellites.size());
@@ -123,7 +145,7 @@ Estimator::FirstState Estimator::firstState(const Vec3& position, const std::arr
 EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first) {
   EpochResult result;
   const auto start = std::chrono::steady_clock::now();
-  const StateKey key = next_key_;
+  const StateKey key = time;
   std::optional<ProcessModel> transition;
   if (!initialized_) {
     initializeState(key, time, first->mean, first->sigmas);
@@ -134,19 +156,48 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
     result.used_imu = transition->used_imu;
   }
   processEpoch(key, time, transition, factors, result);
-  ++next_key_;
   last_epoch_time_ = time;
-  pruneImu(time);
+  pruneImu(imuNeededFrom());
   result.accepted = true;
+  result.time = time;
   result.residuals = residualsAt(result.newest.state, factors);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors) {
+  EpochResult result;
+  result.late = true;
+  result.time = time;
+  const auto start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!insertEpoch(time, factors, result, &why)) {
+    EpochResult refused;
+    refused.late = true;
+    refused.time = time;
+    refused.reason = "late epoch (older than the newest state) not used: " + why;
+    return refused;
+  }
+  result.accepted = true;
+  result.inserted = true;
+  pruneImu(imuNeededFrom());
+  for (const StateEstimate& s : result.window)
+    if (s.key == time) result.residuals = residualsAt(s.state, factors);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
 EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
   EpochResult refused;
+  refused.time = epoch.time;
   if (coupling() != Coupling::Tight) { refused.reason = "pseudoranges are not used by a loosely coupled estimator"; return refused; }
-  if (initialized_ && epoch.time <= last_epoch_time_) { refused.reason = "epoch time is not after the previous epoch"; return refused; }
+  if (initialized_ && epoch.time == last_epoch_time_) { refused.reason = "epoch time equals the previous epoch's (duplicate)"; return refused; }
+  if (initialized_ && epoch.time < last_epoch_time_) {
+    std::string why;
+    auto factors = pseudorangeFactors(epoch, epoch.time, newestState().segment<3>(StateLayout::kPosition), &why);
+    if (factors.empty()) { refused.late = true; refused.reason = why; return refused; }
+    return processLate(epoch.time, std::move(factors));
+  }
   std::optional<FirstState> first;
   Vec3 position;
   if (!initialized_) {
@@ -159,15 +210,16 @@ EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
     position = newestState().segment<3>(StateLayout::kPosition);
   }
   std::string why;
-  auto factors = pseudorangeFactors(epoch, next_key_, position, &why);
+  auto factors = pseudorangeFactors(epoch, epoch.time, position, &why);
   if (factors.empty()) { refused.reason = why; return refused; }
   return processMeasurements(epoch.time, std::move(factors), first ? &*first : nullptr);
 }
 
 EpochResult Estimator::addFix(const PositionFix& fix) {
   EpochResult refused;
+  refused.time = fix.time;
   if (coupling() != Coupling::Loose) { refused.reason = "position fixes are not used by a tightly coupled estimator"; return refused; }
-  if (initialized_ && fix.time <= last_epoch_time_) { refused.reason = "fix time is not after the previous epoch"; return refused; }
+  if (initialized_ && fix.time == last_epoch_time_) { refused.reason = "fix time equals the previous epoch's (duplicate)"; return refused; }
   if (!fix.position.allFinite()) { refused.reason = "fix position is not finite"; return refused; }
   Mat3 cov;
   const bool has_cov = fix.covariance && fix.covariance->allFinite() && fix.covariance->llt().info() == Eigen::Success;
@@ -181,8 +233,9 @@ EpochResult Estimator::addFix(const PositionFix& fix) {
     refused.reason = "fix has neither an HDOP nor a valid covariance";
     return refused;
   }
-  auto f = std::make_shared<PositionFixFactor>(next_key_, fix.position, cov);
+  auto f = std::make_shared<PositionFixFactor>(fix.time, fix.position, cov);
   f->setLoss(options_.gnss.fix_loss);
+  if (initialized_ && fix.time < last_epoch_time_) return processLate(fix.time, {f});
   std::optional<FirstState> first;
   if (!initialized_) first = firstState(fix.position, nullptr, nullptr);
   return processMeasurements(fix.time, {f}, first ? &*first : nullptr);

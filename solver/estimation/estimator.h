@@ -3,6 +3,8 @@
 // Estimator owns what the four share: the IMU buffer and its integration between epochs, the
 // measurement factors of each epoch, initialisation from the first GNSS solution and the
 // residuals; the EKF and FGO backends differ only in how they solve.
+// State keys are the states' GPS times in nanoseconds, so a late epoch can take its place between
+// two held states (the factor graph inserts it; the EKF, a filter, refuses it as late).
 #include <array>
 #include <limits>
 #include <memory>
@@ -47,6 +49,7 @@ struct SatelliteResidual {
 struct EpochResiduals {
   std::vector<SatelliteResidual> satellites;  // tight coupling
   Vec3 fix = Vec3::Zero();                    // loose coupling, ECEF, measured minus estimated
+  Mat3 fix_covariance = Mat3::Zero();         // loose coupling, ECEF m^2: the covariance the fix was weighted with
   double lc_norm = 0;                          // the paper's (34)
   double tc_mean = 0;                          // the paper's (35)
 };
@@ -54,6 +57,9 @@ struct EpochResiduals {
 struct EpochResult {
   bool accepted = false;
   std::string reason;                  // why the epoch was not used (accepted == false)
+  bool late = false;                   // older than the newest state: inserted, or refused as late
+  bool inserted = false;               // late and inserted into the window (FGO)
+  GpsNanos time = 0;                   // the epoch's time (the newest state's unless inserted)
   StateEstimate newest;                // the real-time estimate
   std::vector<StateEstimate> window;   // FGO: every active state, oldest first (EKF: the newest)
   std::vector<StateEstimate> departed; // FGO: states that left the window in this epoch (final)
@@ -77,7 +83,10 @@ class Estimator {
   // IMU samples must come in time order; an out-of-order or non-finite sample is rejected.
   bool addImu(const ImuSample& sample, std::string* why = nullptr);
   // A GNSS epoch. Tightly coupled estimators use pseudorange epochs and loosely coupled ones use
-  // fixes; the other kind is refused with a reason.
+  // fixes; the other kind is refused with a reason. An epoch older than the newest state is late:
+  // the factor graph inserts it between the held states around it when it lies inside the window
+  // (and inside the IMU kept for that); otherwise, and always for the EKF, it is refused with
+  // late = true and the reason.
   EpochResult addPseudoranges(const PseudorangeEpoch& epoch);
   EpochResult addFix(const PositionFix& fix);
 
@@ -96,12 +105,28 @@ class Estimator {
   virtual void processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                             const std::vector<FactorPtr>& measurements, EpochResult& result) = 0;
   virtual VecX newestState() const = 0;
+  // Inserts a state at `time` (older than the newest) with its measurement factors and solves,
+  // filling `result` as processEpoch does. Returns false with the reason, changing nothing, when
+  // it cannot. Default: a filter cannot.
+  virtual bool insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements, EpochResult& result,
+                           std::string* why);
+  // IMU samples older than this time are no longer needed (the one at or before it is kept).
+  // Default: the newest epoch; a smoother keeps the IMU of its window for late insertions.
+  virtual GpsNanos imuNeededFrom() const { return last_epoch_time_; }
+
+  // The transition from a state at t0 to one at t1 from the buffered IMU samples, with R_GL and
+  // gravity taken at `anchor` (ECEF): the model processEpoch receives for consecutive epochs.
+  ProcessModel transitionBetween(GpsNanos t0, GpsNanos t1, const Vec3& anchor) const;
+  // Time of the oldest buffered IMU sample (nullopt when none are buffered).
+  std::optional<GpsNanos> oldestBufferedImu() const;
+  GpsNanos lastEpochTime() const { return last_epoch_time_; }
 
  private:
   struct FirstState { VecX mean; VecX sigmas; };
   FirstState firstState(const Vec3& position, const std::array<double, kNumSystems>* clocks,
                         const std::array<bool, kNumSystems>* present) const;
   EpochResult processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first);
+  EpochResult processLate(GpsNanos time, std::vector<FactorPtr> factors);
   std::vector<FactorPtr> pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key, const Vec3& position,
                                             std::string* why) const;
   EpochResiduals residualsAt(const VecX& state, const std::vector<FactorPtr>& factors) const;
@@ -110,7 +135,6 @@ class Estimator {
   EstimatorKind kind_;
   EstimatorOptions options_;
   bool initialized_ = false;
-  StateKey next_key_ = 0;
   GpsNanos last_epoch_time_ = 0;
   std::vector<ImuSample> imu_;
 };

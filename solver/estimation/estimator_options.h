@@ -40,13 +40,29 @@ struct GnssNoise {
 
 enum class LinearSolverKind { Cholesky, QR };
 
+// Reference: re-solve the window from scratch each epoch (WindowSmoother). Incremental: keep the
+// factorisation across epochs and update it (IncrementalSmoother, solver/incremental/).
+enum class SmootherBackend { Reference, Incremental };
+
 struct SmootherOptions {
+  SmootherBackend backend = SmootherBackend::Reference;
   double window_s = std::numeric_limits<double>::infinity();  // states older than newest - window leave
   int max_iterations = 10;           // Gauss-Newton / LM iterations per epoch
   bool levenberg_marquardt = true;   // false: plain Gauss-Newton
   double initial_lambda = 1e-5;      // LM damping, relative to diag(H)
   double step_tolerance = 1e-4;      // stop when max |dx| (m, m/s, ...) falls below
   LinearSolverKind linear_solver = LinearSolverKind::Cholesky;
+  // Reference backend: true relinearises every factor at every iteration (Gauss-Newton as in the
+  // paper); false keeps a factor's linearisation until one of its states moves more than
+  // relinearize_threshold from where it was linearised, as the incremental backend does. With an
+  // infinite threshold and one iteration, FGO over a 1 s window is exactly the EKF.
+  bool relinearize_every_iteration = true;
+
+  // Incremental backend only.
+  double relinearize_threshold = 0.1;  // a state is relinearised when max |x - x_lin| exceeds this (iSAM2's)
+  int refactor_every = 100;            // epochs between full refactorisations (fresh ordering)
+  double wildfire_threshold = 1e-6;    // back-substitution stops where the solution changes by less
+  double reweight_tolerance = 1e-4;    // relative change of a robust weight that re-enters its factor
 };
 
 struct EstimatorOptions {
@@ -56,6 +72,7 @@ struct EstimatorOptions {
   ImuIntegrationOptions imu;
   bool use_imu = true;               // false: constant-velocity motion model only
   SmootherOptions smoother;
+  double retention_s = 600.0;        // s of marginalised history kept so the window can grow back
 };
 
 // Reads a YAML config (all keys optional, unknown keys are an error naming the key); throws

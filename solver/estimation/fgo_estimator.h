@@ -1,6 +1,15 @@
 #pragma once
 // FGO-LC / FGO-TC on a factor-graph smoother (the reference re-solve, or the incremental one).
+// A late epoch (older than the newest state, inside the window) is inserted where it belongs: the
+// transition factor between its neighbours is replaced by two, integrated from the IMU samples of
+// the window, which is why the IMU of the window is kept (bounded by retention_s). A transition is
+// anchored (R_GL, gravity) at the filtered estimate of its first state; in order, the late state
+// and every state after it would have had filtered estimates that knew its data, so those are
+// rebuilt forward from the late state and the transitions after it re-anchored: the graph becomes
+// the one the epochs would have built in order.
 #include "solver/estimation/estimator.h"
+
+#include <map>
 #include <memory>
 
 #include "solver/estimation/smoother.h"
@@ -20,9 +29,35 @@ class FgoEstimator final : public Estimator {
   void processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                     const std::vector<FactorPtr>& measurements, EpochResult& result) override;
   VecX newestState() const override { return smoother_->value(smoother_->newestKey()); }
+  bool insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements, EpochResult& result,
+                   std::string* why) override;
+  GpsNanos imuNeededFrom() const override;
 
  private:
+  // The transition factor into a state, and the position its R_GL and gravity were taken at
+  // (needed to rebuild its first half identically when a late state splits it).
+  struct Transition {
+    FactorPtr factor;
+    Vec3 anchor;
+  };
+  // A state's filtered estimate: its value and marginal covariance right after the update of its
+  // own epoch, i.e. given the data up to it (what the next transition was anchored at).
+  struct Filtered {
+    VecX value;
+    MatX covariance;
+    std::vector<FactorPtr> measurements;  // the epoch's own factors
+  };
+  // Returns the newest state's full marginal covariance.
+  MatX solveAndReport(EpochResult& result);
+  // The filtered estimate a state would have had in order: the prediction from its predecessor's
+  // filtered estimate, updated by its measurements (Gauss-Newton on one state).
+  Filtered filteredInsertion(const Filtered& previous, const ProcessModel& into,
+                             const std::vector<FactorPtr>& measurements) const;
+  void forgetOldHistory();
+
   std::unique_ptr<Smoother> smoother_;
+  std::map<StateKey, Transition> transitions_;  // keyed by the later state's key
+  std::map<StateKey, Filtered> filtered_;
 };
 
 }  // namespace canyon

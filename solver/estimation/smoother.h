@@ -3,6 +3,7 @@
 // change between updates, estimates and covariances out. The reference WindowSmoother (re-solve
 // per epoch) and the incremental smoother both provide it, so they can be held against each other.
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,18 @@ class Smoother {
   virtual void addState(StateKey key, GpsNanos time, const VecX& initial) = 0;
   // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
   virtual void addFactor(FactorPtr factor) = 0;
+  // For a measurement that arrived late: a state between two active ones (oldest < key < newest,
+  // its time between theirs). The caller then replaces the factors that joined its neighbours.
+  // Throws std::invalid_argument when the key or time is not strictly inside the window, and
+  // std::logic_error when the smoother cannot insert (the default).
+  virtual void insertState(StateKey key, GpsNanos time, const VecX& initial) {
+    throw std::logic_error("not supported by this smoother");
+  }
+  // Removes an active factor (the pointer that was added). Throws std::invalid_argument when it is
+  // not active, std::logic_error when the smoother cannot remove factors (the default).
+  virtual void removeFactor(const FactorPtr& factor) {
+    throw std::logic_error("not supported by this smoother");
+  }
   // Applies the window (marginalising or restoring states), then optimises the active states.
   virtual SmootherSummary update() = 0;
 

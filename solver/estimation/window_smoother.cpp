@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -28,6 +29,24 @@ void WindowSmoother::addFactor(FactorPtr factor) {
   for (StateKey k : factor->keys())
     if (!states_.count(k)) throw std::invalid_argument("factor refers to a state outside the window");
   factors_.push_back(std::move(factor));
+}
+
+void WindowSmoother::insertState(StateKey key, GpsNanos time, const VecX& initial) {
+  if (states_.size() < 2 || key <= states_.begin()->first || key >= states_.rbegin()->first)
+    throw std::invalid_argument("an inserted state must lie strictly between the oldest and newest active states");
+  if (states_.count(key)) throw std::invalid_argument("a state with this key is already active");
+  const auto after = states_.upper_bound(key);
+  const auto before = std::prev(after);
+  if (time <= before->second.time || time >= after->second.time)
+    throw std::invalid_argument("an inserted state's time must lie between its neighbours' times");
+  if (!initial.allFinite()) throw std::invalid_argument("initial state is not finite");
+  states_[key] = Slot{time, initial};
+}
+
+void WindowSmoother::removeFactor(const FactorPtr& factor) {
+  const auto it = std::find(factors_.begin(), factors_.end(), factor);
+  if (it == factors_.end()) throw std::invalid_argument("the factor to remove is not active");
+  factors_.erase(it);
 }
 
 std::vector<StateKey> WindowSmoother::activeKeys() const {

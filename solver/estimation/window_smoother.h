@@ -25,6 +25,9 @@ class WindowSmoother final : public Smoother {
   void addState(StateKey key, GpsNanos time, const VecX& initial) override;
   // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
   void addFactor(FactorPtr factor) override;
+  // A state strictly between the oldest and newest active states (see Smoother::insertState).
+  void insertState(StateKey key, GpsNanos time, const VecX& initial) override;
+  void removeFactor(const FactorPtr& factor) override;
   // Applies the window (marginalising or restoring states), then optimises the active states.
   SmootherSummary update() override;
 

@@ -41,7 +41,10 @@ std::string formatComparison(const std::string& title, const std::vector<Compari
   row("2D 95%", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.p95); });
   row("2D max", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.max); });
   row("epochs", [](const ComparisonColumn& c) { return fmt::format("{}", c.stats.count); });
-  row("used time", [](const ComparisonColumn& c) { return fmt::format("{:.3f} s", c.seconds); });
+  // A recording without processing times (status.csv without processing_s) has NaN here.
+  row("used time", [](const ComparisonColumn& c) {
+    return std::isfinite(c.seconds) ? fmt::format("{:.3f} s", c.seconds) : std::string("n/a");
+  });
   return out;
 }
 

@@ -1,0 +1,23 @@
+#pragma once
+// UBX-RXM-SFRBX (class 0x02, id 0x13): one broadcast navigation subframe or page as the receiver
+// decoded it. Payload: gnssId, svId, sigId (reserved before protocol 27), freqId, numWords,
+// chn, version, reserved, then numWords little-endian 32-bit words.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace canyon {
+
+constexpr std::uint8_t kUbxIdSfrbx = 0x13;
+
+struct SfrbxMessage {
+  std::uint8_t gnss_id = 0, sv_id = 0, sig_id = 0, freq_id = 0;
+  std::uint8_t channel = 0, version = 0;
+  std::vector<std::uint32_t> words;
+};
+
+// nullopt with *why when the length disagrees with numWords.
+std::optional<SfrbxMessage> parseSfrbx(const std::vector<std::uint8_t>& payload, std::string* why = nullptr);
+
+}  // namespace canyon

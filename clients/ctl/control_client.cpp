@@ -1,0 +1,107 @@
+#include "clients/ctl/control_client.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <set>
+#include <stdexcept>
+
+#include "idl/bounded_string.h"
+
+namespace canyon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// GPS time of the requester's clock (informational only on the wire): Unix time shifted to the
+// GPS epoch, plus the 18 leap seconds in force since 2017.
+std::int64_t gpsNowNanos() {
+  const auto unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+  return unix_ns - 315964800LL * 1000000000LL + 18LL * 1000000000LL;
+}
+
+std::string estimatorLabel(std::uint8_t code) {
+  if (code == canyon_v1_ESTIMATOR_ALL) return "all";
+  if (auto e = wire::estimatorFromCode(code)) return std::string(wire::estimatorName(*e));
+  return fmt::format("code {}", code);
+}
+
+}  // namespace
+
+bool ControlOutcome::allOk() const {
+  if (result != Result::Answered || answers.empty()) return false;
+  for (const ControlAnswer& a : answers)
+    if (!a.ok) return false;
+  return true;
+}
+
+ControlClient::ControlClient(const Participant& participant, ControlClientOptions options)
+    : options_(std::move(options)),
+      requests_(participant, options_.qos),
+      replies_(participant, options_.qos),
+      next_request_id_(1) {
+  if (options_.client_id.empty()) options_.client_id = fmt::format("canyon-ctl-{}", ::getpid());
+}
+
+ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command command,
+                                   std::optional<WindowSetting> window) {
+  if (command == wire::Command::SetWindow && !window)
+    throw std::invalid_argument("set_window needs a window (seconds or batch)");
+  OwnedSample<canyon_v1_ControlRequest> request;
+  if (target.vehicle_id.empty() || !copyBounded(request->vehicle_id, target.vehicle_id))
+    throw std::invalid_argument(fmt::format("vehicle id '{}': must be 1..32 characters", target.vehicle_id));
+  if (!copyBounded(request->client_id, options_.client_id))
+    throw std::invalid_argument(fmt::format("client id '{}': must be at most 64 characters", options_.client_id));
+  ControlOutcome outcome;
+  outcome.request_id = next_request_id_++;
+  request->time_ns = gpsNowNanos();
+  request->seq = seq_++;
+  request->request_id = outcome.request_id;
+  request->estimator = target.estimator ? wire::code(*target.estimator) : canyon_v1_ESTIMATOR_ALL;
+  request->command = wire::code(command);
+  if (window) {
+    request->batch = window->batch;
+    request->window_s = window->batch ? 0 : window->seconds;
+  }
+
+  const auto deadline = Clock::now() + options_.timeout;
+  const auto left = [&] { return std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()); };
+  // Both directions must be matched: a request or reply sent before its match is not delivered.
+  if (!requests_.waitForMatch(left()) || !replies_.waitForMatch(left())) {
+    outcome.result = ControlOutcome::Result::NoServer;
+    return outcome;
+  }
+  requests_.write(request);
+
+  std::set<std::uint8_t> answered;
+  std::optional<Clock::time_point> settle_until;
+  while (Clock::now() < deadline) {
+    auto wait = left();
+    if (settle_until) wait = std::min(wait, std::chrono::duration_cast<std::chrono::nanoseconds>(*settle_until - Clock::now()));
+    if (wait.count() <= 0) break;
+    SampleBatch<canyon_v1_ControlReply> batch = replies_.take(64, wait);
+    for (const canyon_v1_ControlReply& reply : batch) {
+      if (reply.request_id != outcome.request_id || boundedView(reply.client_id) != options_.client_id ||
+          boundedView(reply.vehicle_id) != target.vehicle_id)
+        continue;  // another client's reply, or an old one
+      ControlAnswer answer;
+      answer.estimator = estimatorLabel(reply.estimator);
+      answer.ok = reply.ok;
+      answer.reason = std::string(boundedView(reply.reason));
+      answer.window = WindowSetting{reply.batch, reply.window_s};
+      answer.enabled = reply.enabled;
+      outcome.answers.push_back(std::move(answer));
+      answered.insert(reply.estimator);
+    }
+    if (outcome.answers.empty()) continue;
+    outcome.result = ControlOutcome::Result::Answered;
+    if (target.estimator || answered.count(canyon_v1_ESTIMATOR_ALL) || answered.size() >= 4) break;
+    if (!batch.empty()) settle_until = Clock::now() + options_.settle;
+  }
+  if (outcome.answers.empty()) outcome.result = ControlOutcome::Result::NoReply;
+  return outcome;
+}
+
+}  // namespace canyon

@@ -1,0 +1,73 @@
+#pragma once
+// ControlClient: sends one ControlRequest to the canyon-server(s) of a DDS domain and collects the
+// replies meant for it (same client_id and request_id; replies to other clients are ignored).
+//
+// Before sending, it waits until a server's request reader has matched (volatile topic: a request
+// sent before the match would be lost) and its own reply reader has matched a reply writer.
+// A request for one estimator ends with its reply. A request for all estimators ends when a reply
+// for ESTIMATOR_ALL arrives, or replies for all four estimators did, or no further reply came
+// within `settle` after the last one (a server that runs only some estimators answers for those).
+// Every wait ends at `timeout` at the latest.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "clients/ctl/window_setting.h"
+#include "idl/codes.h"
+#include "idl/dds.h"
+
+namespace canyon {
+
+struct ControlClientOptions {
+  // Echoed by the server so this client keeps only its own replies. Default: "canyon-ctl-<pid>".
+  std::string client_id;
+  // Longest wait for a server to match and for its reply (whole request).
+  std::chrono::milliseconds timeout{5000};
+  // For all-estimator requests: how long to wait for further replies after the last one.
+  std::chrono::milliseconds settle{300};
+  QosOptions qos;  // partition etc.; must agree with the server's
+};
+
+struct ControlTarget {
+  std::string vehicle_id;                 // 1..32 characters
+  std::optional<wire::Estimator> estimator;  // nullopt: all estimators (ESTIMATOR_ALL)
+};
+
+// One reply, decoded.
+struct ControlAnswer {
+  std::string estimator;  // "ekf-lc" ... "fgo-tc", "all", or "code N" for an unknown code
+  bool ok = false;
+  std::string reason;     // the server's, when !ok
+  WindowSetting window;   // in force after the request
+  bool enabled = false;
+};
+
+struct ControlOutcome {
+  enum class Result { Answered, NoServer, NoReply };
+  Result result = Result::NoReply;
+  std::uint64_t request_id = 0;
+  std::vector<ControlAnswer> answers;  // in arrival order
+  bool allOk() const;                  // answered, and every answer ok
+};
+
+class ControlClient {
+ public:
+  // Creates the request writer and the reply reader on `participant`.
+  ControlClient(const Participant& participant, ControlClientOptions options = {});
+
+  // Throws std::invalid_argument for a vehicle id that does not fit the wire (empty, > 32
+  // characters) or a set_window without a window; DdsError when DDS fails.
+  ControlOutcome send(const ControlTarget& target, wire::Command command,
+                      std::optional<WindowSetting> window = std::nullopt);
+
+ private:
+  ControlClientOptions options_;
+  Writer<canyon_v1_ControlRequest> requests_;
+  Reader<canyon_v1_ControlReply> replies_;
+  std::uint64_t next_request_id_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace canyon

@@ -1,0 +1,105 @@
+#include "clients/ctl/ctl_report.h"
+
+#include <fmt/format.h>
+
+#include <limits>
+
+#include "clients/ctl/json_text.h"
+
+namespace canyon {
+namespace {
+
+const char* resultName(ControlOutcome::Result r) {
+  switch (r) {
+    case ControlOutcome::Result::Answered: return "answered";
+    case ControlOutcome::Result::NoServer: return "no_server";
+    case ControlOutcome::Result::NoReply: return "no_reply";
+  }
+  return "unknown";
+}
+
+std::string windowJson(const WindowSetting& w) {
+  return fmt::format("\"window_s\":{},\"batch\":{}", w.batch ? "null" : jsonNumber(w.seconds), w.batch);
+}
+
+std::string countsJson(const TopicCountsView& c) {
+  return fmt::format("{{\"received\":{},\"rejected\":{},\"lost\":{}}}", c.received, c.rejected, c.lost);
+}
+
+std::string mebibytes(std::uint64_t bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
+
+bool selected(const EstimatorStatusView& e, const std::string& estimator) {
+  return estimator == "all" || e.estimator == estimator;
+}
+
+}  // namespace
+
+std::string controlTable(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome) {
+  std::string out;
+  if (outcome.result != ControlOutcome::Result::Answered) return out;
+  out += fmt::format("{} for vehicle {} (request {})\n", command, target.vehicle_id, outcome.request_id);
+  out += fmt::format("  {:<9} {:<8} {:<10} {:<8} {}\n", "estimator", "result", "window", "enabled", "reason");
+  for (const ControlAnswer& a : outcome.answers)
+    out += fmt::format("  {:<9} {:<8} {:<10} {:<8} {}\n", a.estimator, a.ok ? "ok" : "refused",
+                       describeWindow(a.window), a.enabled ? "yes" : "no", a.reason);
+  return out;
+}
+
+std::string controlJson(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome) {
+  std::string replies;
+  for (const ControlAnswer& a : outcome.answers) {
+    if (!replies.empty()) replies += ",";
+    replies += fmt::format("{{\"estimator\":{},\"ok\":{},\"reason\":{},{},\"enabled\":{}}}", jsonString(a.estimator),
+                           a.ok, jsonString(a.reason), windowJson(a.window), a.enabled);
+  }
+  return fmt::format("{{\"command\":{},\"vehicle\":{},\"request_id\":{},\"result\":\"{}\",\"ok\":{},\"replies\":[{}]}}\n",
+                     jsonString(command), jsonString(target.vehicle_id), outcome.request_id,
+                     resultName(outcome.result), outcome.allOk(), replies);
+}
+
+std::string statusTable(const std::vector<StatusView>& statuses, const std::string& estimator) {
+  std::string out;
+  for (const StatusView& s : statuses) {
+    out += fmt::format("vehicle {}  server {}  data time {:.3f} s (GPS)  uptime {:.1f} s  memory {}  status #{}\n",
+                       s.vehicle_id, s.server_id, s.time_ns * 1e-9, s.uptime_s, mebibytes(s.memory_bytes), s.seq);
+    out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12} {:>12}\n", "estimator", "enabled", "window",
+                       "states", "factors", "updates", "p50 us", "p99 us");
+    for (const EstimatorStatusView& e : s.estimators) {
+      if (!selected(e, estimator)) continue;
+      out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}\n", e.estimator,
+                         e.enabled ? "yes" : "no", describeWindow(e.window), e.states, e.factors, e.updates,
+                         e.latency_p50_us, e.latency_p99_us);
+    }
+    out += fmt::format("  {:<18} {:>10} {:>10} {:>10}\n", "input topic", "received", "rejected", "lost");
+    const std::pair<const char*, const TopicCountsView*> topics[] = {
+        {"imu", &s.imu}, {"pseudorange_epoch", &s.pseudorange_epoch}, {"position_fix", &s.position_fix}};
+    for (const auto& [name, c] : topics)
+      out += fmt::format("  {:<18} {:>10} {:>10} {:>10}\n", name, c->received, c->rejected, c->lost);
+  }
+  return out;
+}
+
+std::string statusJson(const std::vector<StatusView>& statuses, const std::string& estimator) {
+  std::string items;
+  for (const StatusView& s : statuses) {
+    std::string rows;
+    for (const EstimatorStatusView& e : s.estimators) {
+      if (!selected(e, estimator)) continue;
+      if (!rows.empty()) rows += ",";
+      rows += fmt::format(
+          "{{\"estimator\":{},\"enabled\":{},{},\"states\":{},\"factors\":{},\"updates\":{},\"latency_p50_us\":{},"
+          "\"latency_p99_us\":{}}}",
+          jsonString(e.estimator), e.enabled, windowJson(e.window), e.states, e.factors, e.updates,
+          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us));
+    }
+    if (!items.empty()) items += ",";
+    items += fmt::format(
+        "{{\"vehicle\":{},\"server\":{},\"time_ns\":{},\"seq\":{},\"uptime_s\":{},\"memory_bytes\":{},"
+        "\"estimators\":[{}],\"imu\":{},\"pseudorange_epoch\":{},\"position_fix\":{}}}",
+        jsonString(s.vehicle_id), jsonString(s.server_id), s.time_ns, s.seq, jsonNumber(s.uptime_s), s.memory_bytes,
+        rows, countsJson(s.imu), countsJson(s.pseudorange_epoch), countsJson(s.position_fix));
+  }
+  return fmt::format("{{\"statuses\":[{}]}}\n", items);
+}
+
+}  // namespace canyon

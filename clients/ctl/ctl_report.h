@@ -1,0 +1,28 @@
+#pragma once
+// What canyon-ctl prints: a table for people, or one JSON document for scripts.
+//
+// JSON of a control request:
+//   {"command":"set_window","vehicle":"car1","request_id":1,"result":"answered"|"no_server"|"no_reply",
+//    "ok":true,"replies":[{"estimator":"fgo-tc","ok":true,"reason":"","window_s":30,"batch":false,
+//    "enabled":true}]}
+// JSON of status: {"statuses":[{"vehicle":...,"server":...,"time_ns":...,"seq":...,"uptime_s":...,
+//   "memory_bytes":...,"estimators":[{"estimator","enabled","window_s","batch","states","factors",
+//   "updates","latency_p50_us","latency_p99_us"}],"imu":{"received","rejected","lost"},
+//   "pseudorange_epoch":{...},"position_fix":{...}}]}
+// A batch window prints as window_s null and batch true.
+#include <string>
+#include <vector>
+
+#include "clients/ctl/control_client.h"
+#include "clients/ctl/status_query.h"
+
+namespace canyon {
+
+std::string controlTable(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome);
+std::string controlJson(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome);
+
+// `estimator`: only rows of that estimator ("all": every row).
+std::string statusTable(const std::vector<StatusView>& statuses, const std::string& estimator);
+std::string statusJson(const std::vector<StatusView>& statuses, const std::string& estimator);
+
+}  // namespace canyon

@@ -1,0 +1,453 @@
+#include "server/server.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "idl/bounded_string.h"
+#include "idl/codes.h"
+#include "idl/conversions.h"
+#include "idl/diagnostic.h"
+#include "server/estimator_codes.h"
+#include "server/memory_usage.h"
+#include "server/wire_outputs.h"
+
+namespace canyon {
+namespace {
+
+// Samples taken from a reader per pass; more wait for the next pass (bounded work per pass keeps
+// control requests and status timely under load).
+constexpr std::size_t kImuBatch = 2048;
+constexpr std::size_t kEpochBatch = 64;
+constexpr std::size_t kControlBatch = 64;
+// A reader that stays full must not stall the server: acks and replies give up after this.
+constexpr std::chrono::milliseconds kControlWriteBlocking{1000};
+
+QosOptions qosFor(const ServerOptions& o) {
+  QosOptions q;
+  q.partition = o.partition;
+  return q;
+}
+
+QosOptions controlWriterQos(const ServerOptions& o) {
+  QosOptions q = qosFor(o);
+  q.max_blocking_time = kControlWriteBlocking;
+  return q;
+}
+
+std::string defaultServerId() {
+  char host[64] = {0};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::string id = fmt::format("canyon-server-{}-{}", host, ::getpid());
+  if (id.size() > 64) id = fmt::format("canyon-server-{}", ::getpid());
+  return id;
+}
+
+ControlCommand controlCommandOf(wire::Command c) {
+  switch (c) {
+    case wire::Command::GetWindow: return ControlCommand::GetWindow;
+    case wire::Command::SetWindow: return ControlCommand::SetWindow;
+    case wire::Command::Enable: return ControlCommand::Enable;
+    case wire::Command::Disable: return ControlCommand::Disable;
+    case wire::Command::Reset: return ControlCommand::Reset;
+  }
+  return ControlCommand::GetWindow;
+}
+
+std::string windowText(double seconds) { return std::isinf(seconds) ? std::string("batch") : fmt::format("{} s", seconds); }
+
+}  // namespace
+
+struct Server::Vehicle {
+  explicit Vehicle(const std::string& id, SessionOptions options) : session(id, std::move(options)) {}
+  VehicleSession session;
+  TopicCounts imu, epochs, fixes;
+  std::uint64_t estimate_seq = 0, window_seq = 0, final_seq = 0, residuals_seq = 0;
+  std::uint64_t diagnostic_seq = 0, status_seq = 0, ack_seq = 0, reply_seq = 0;
+};
+
+Server::Server(ServerOptions options)
+    : options_(std::move(options)),
+      server_id_(options_.server_id.empty() ? defaultServerId() : options_.server_id),
+      started_(Clock::now()),
+      next_status_(started_),
+      participant_(static_cast<dds_domainid_t>(options_.domain)),
+      imu_reader_(participant_, qosFor(options_)),
+      epoch_reader_(participant_, qosFor(options_)),
+      fix_reader_(participant_, qosFor(options_)),
+      control_reader_(participant_, qosFor(options_)),
+      estimate_writer_(participant_, qosFor(options_)),
+      window_writer_(participant_, qosFor(options_)),
+      final_writer_(participant_, qosFor(options_)),
+      residuals_writer_(participant_, qosFor(options_)),
+      diagnostic_writer_(participant_, qosFor(options_)),
+      status_writer_(participant_, qosFor(options_)),
+      ack_writer_(participant_, controlWriterQos(options_)),
+      reply_writer_(participant_, controlWriterQos(options_)),
+      waitset_(participant_.handle()) {
+  if (const std::string problem = validateServerOptions(options_); !problem.empty())
+    throw std::invalid_argument("server options: " + problem);
+  for (dds_entity_t reader : {imu_reader_.handle(), epoch_reader_.handle(), fix_reader_.handle(),
+                              control_reader_.handle()}) {
+    conditions_.emplace_back(checkDds(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));
+    waitset_.attach(conditions_.back().get());
+  }
+}
+
+Server::~Server() = default;
+
+void Server::run(const std::atomic<bool>& stop) {
+  spdlog::info("serving on DDS domain {}{} as '{}'", options_.domain,
+               options_.partition.empty() ? std::string() : ", partition '" + options_.partition + "'", server_id_);
+  while (!stop.load()) {
+    waitset_.waitUntil(waitDeadline(Clock::now()));
+    pump(false);
+  }
+  shutdown();
+}
+
+dds_time_t Server::waitDeadline(Clock::time_point now) const {
+  Clock::time_point until = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.idle_wait_s));
+  until = std::min(until, next_status_);
+  for (const auto& [id, v] : vehicles_)
+    if (const auto expiry = v->session.nextHoldExpiry()) until = std::min(until, *expiry);
+  const auto wait = std::max(Clock::duration::zero(), until - now);
+  return dds_time() + std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
+}
+
+void Server::pump(bool flush) {
+  const Clock::time_point now = Clock::now();
+  const bool imu_drained = takeImu(now);
+  const bool epochs_drained = takePseudoranges(now);
+  const bool fixes_drained = takeFixes(now);
+  // A hold may only expire once everything that arrived has been looked at: the IMU sample the
+  // epoch waits for may be sitting in a reader.
+  stepVehicles(now, imu_drained && epochs_drained && fixes_drained, flush);
+  takeControl();
+  publishStatusIfDue(Clock::now(), false);
+}
+
+Server::Vehicle* Server::vehicleFor(const std::string& id, const char* topic, const WireHeader& header) {
+  if (id.empty()) return nullptr;  // fromWire rejects it with its own diagnostic
+  if (auto it = vehicles_.find(id); it != vehicles_.end()) return it->second.get();
+  if (vehicles_.size() >= options_.max_vehicles) {
+    diagnose(nullptr, topic, header, canyon_v1_DIAGNOSTIC_LIMIT_REACHED,
+             fmt::format("vehicle '{}' not served: this server already serves {} vehicles (max_vehicles)", id,
+                         options_.max_vehicles));
+    return nullptr;
+  }
+  SessionOptions so;
+  so.estimators = options_.estimators;
+  so.estimator = options_.estimator;
+  so.alignment = options_.alignment;
+  so.latency_samples = options_.latency_samples;
+  auto [it, inserted] = vehicles_.emplace(id, std::make_unique<Vehicle>(id, std::move(so)));
+  spdlog::info("vehicle '{}': new session ({} of at most {})", id, vehicles_.size(), options_.max_vehicles);
+  return it->second.get();
+}
+
+void Server::diagnose(Vehicle* v, const char* topic, const WireHeader& header, std::int32_t code,
+                      const std::string& reason) {
+  ++totals_.rejected;
+  const std::uint64_t seq = v ? v->diagnostic_seq++ : unattached_diagnostic_seq_++;
+  spdlog::debug("diagnostic {} vehicle '{}' t={} seq={}: {}", topic, header.vehicle_id, header.time, header.seq, reason);
+  diagnostic_writer_.write(makeDiagnostic(topic, header, code, reason, seq));
+}
+
+template <class W, class S>
+void Server::writeOrCount(W& writer, const S& sample) {
+  try {
+    writer.write(sample);
+  } catch (const DdsError& e) {
+    if (e.code() != DDS_RETCODE_TIMEOUT) throw;
+    // A subscriber kept its KEEP_ALL history full for longer than kControlWriteBlocking.
+    ++totals_.dropped_outputs;
+    spdlog::warn("{}: a subscriber does not take its samples; one sample dropped ({} so far)", writer.topicName(),
+                 totals_.dropped_outputs);
+  }
+}
+
+bool Server::takeImu(Clock::time_point now) {
+  SampleBatch<canyon_v1_ImuSample> batch = imu_reader_.take(kImuBatch);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const canyon_v1_ImuSample& s = batch[i];
+    const std::string id(boundedView(s.vehicle_id));
+    ++totals_.imu_received;
+    Decoded<ImuSample> imu = fromWire(s);
+    Vehicle* v = vehicleFor(id, topics::kImu, imu.header());
+    if (v) totals_.lost += v->imu.loss.observe(batch.info(i).publication_handle, id, s.seq);
+    if (!imu) {
+      if (v) ++v->imu.rejected;
+      diagnose(v, topics::kImu, imu.header(), imu.code(), imu.reason());
+      continue;
+    }
+    if (!v) continue;
+    if (auto why = v->session.addImu(SequencedImu{s.seq, std::move(imu).value()}, now)) {
+      ++v->imu.rejected;
+      diagnose(v, topics::kImu, WireHeader{id, s.time_ns, s.seq}, why->code, why->reason);
+    }
+  }
+  return batch.size() < kImuBatch;
+}
+
+bool Server::takePseudoranges(Clock::time_point now) {
+  SampleBatch<canyon_v1_PseudorangeEpoch> batch = epoch_reader_.take(kEpochBatch);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const canyon_v1_PseudorangeEpoch& s = batch[i];
+    const std::string id(boundedView(s.vehicle_id));
+    ++totals_.epochs_received;
+    Decoded<PseudorangeEpoch> epoch = fromWire(s);
+    Vehicle* v = vehicleFor(id, topics::kPseudorangeEpoch, epoch.header());
+    if (v) totals_.lost += v->epochs.loss.observe(batch.info(i).publication_handle, id, s.seq);
+    if (!epoch) {
+      diagnose(v, topics::kPseudorangeEpoch, epoch.header(), epoch.code(), epoch.reason());
+      if (v) {
+        ++v->epochs.rejected;
+        acknowledge(*v, GnssSource::Pseudoranges, s.seq, s.time_ns, false);
+      }
+      continue;
+    }
+    if (!v) continue;
+    if (auto why = v->session.addEpoch(GnssEpoch{s.seq, std::move(epoch).value()}, now)) {
+      ++v->epochs.rejected;
+      diagnose(v, topics::kPseudorangeEpoch, WireHeader{id, s.time_ns, s.seq}, why->code, why->reason);
+      acknowledge(*v, GnssSource::Pseudoranges, s.seq, s.time_ns, false);
+    }
+  }
+  return batch.size() < kEpochBatch;
+}
+
+bool Server::takeFixes(Clock::time_point now) {
+  SampleBatch<canyon_v1_PositionFix> batch = fix_reader_.take(kEpochBatch);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const canyon_v1_PositionFix& s = batch[i];
+    const std::string id(boundedView(s.vehicle_id));
+    ++totals_.fixes_received;
+    Decoded<PositionFix> fix = fromWire(s);
+    Vehicle* v = vehicleFor(id, topics::kPositionFix, fix.header());
+    if (v) totals_.lost += v->fixes.loss.observe(batch.info(i).publication_handle, id, s.seq);
+    if (!fix) {
+      diagnose(v, topics::kPositionFix, fix.header(), fix.code(), fix.reason());
+      if (v) {
+        ++v->fixes.rejected;
+        acknowledge(*v, GnssSource::Fix, s.seq, s.time_ns, false);
+      }
+      continue;
+    }
+    if (!v) continue;
+    if (auto why = v->session.addEpoch(GnssEpoch{s.seq, std::move(fix).value()}, now)) {
+      ++v->fixes.rejected;
+      diagnose(v, topics::kPositionFix, WireHeader{id, s.time_ns, s.seq}, why->code, why->reason);
+      acknowledge(*v, GnssSource::Fix, s.seq, s.time_ns, false);
+    }
+  }
+  return batch.size() < kEpochBatch;
+}
+
+void Server::stepVehicles(Clock::time_point now, bool holds_may_expire, bool flush) {
+  for (auto& [id, v] : vehicles_) {
+    const SessionStep step = v->session.step(now, holds_may_expire, flush);
+    if (!step.epochs.empty() || !step.imu_rejections.empty()) publish(*v, step);
+  }
+}
+
+void Server::publish(Vehicle& v, const SessionStep& step) {
+  const std::string& id = v.session.id();
+  for (const RejectedImu& r : step.imu_rejections) {
+    ++v.imu.rejected;
+    diagnose(&v, topics::kImu, WireHeader{id, r.time, r.seq}, r.rejection.code, r.rejection.reason);
+  }
+  for (const EpochOutcome& epoch : step.epochs) {
+    const bool pseudoranges = epoch.source == GnssSource::Pseudoranges;
+    const char* topic = pseudoranges ? topics::kPseudorangeEpoch : topics::kPositionFix;
+    for (const EstimatorOutcome& e : epoch.estimators) {
+      OutputContext context{id, e.kind, e.window_s, pseudoranges ? v.session.systemsSeen() : std::uint8_t{0}};
+      const EpochResult& r = e.result;
+      if (!r.accepted) {
+        diagnose(&v, topic, WireHeader{id, epoch.time, epoch.seq},
+                 r.late ? canyon_v1_DIAGNOSTIC_OUT_OF_ORDER : canyon_v1_DIAGNOSTIC_REJECTED_BY_MODEL,
+                 fmt::format("{}: {}", estimatorName(e.kind), r.reason));
+        continue;
+      }
+      estimate_writer_.write(makeEstimate(context, r.newest, v.estimate_seq++));
+      const StateEstimate* at = &r.newest;
+      if (r.inserted)
+        for (const StateEstimate& s : r.window)
+          if (s.time == r.time) at = &s;
+      residuals_writer_.write(makeResiduals(context, r.time, r.residuals, *at, v.residuals_seq++));
+      if (isFactorGraph(e.kind)) {
+        window_writer_.write(makeSmoothedWindow(context, r.window, v.window_seq++));
+        for (const StateEstimate& d : r.departed) final_writer_.write(makeFinalState(context, d, v.final_seq++));
+      }
+    }
+    const bool used = epoch.usedByAny();
+    if (!epoch.estimators.empty() && !used) ++(pseudoranges ? v.epochs : v.fixes).rejected;
+    ++totals_.epochs_processed;
+    acknowledge(v, epoch.source, epoch.seq, epoch.time, used);
+  }
+}
+
+void Server::acknowledge(Vehicle& v, GnssSource source, std::uint64_t epoch_seq, GpsNanos time, bool used) {
+  writeOrCount(ack_writer_, makeEpochAck(v.session.id(), source, epoch_seq, time, used, v.ack_seq++));
+}
+
+void Server::takeControl() {
+  SampleBatch<canyon_v1_ControlRequest> batch = control_reader_.take(kControlBatch);
+  for (const canyon_v1_ControlRequest& req : batch) {
+    ++totals_.control_requests;
+    const std::string id(boundedView(req.vehicle_id));
+    OwnedSample<canyon_v1_ControlReply> reply;
+    copyTruncated(reply->vehicle_id, id);
+    reply->request_id = req.request_id;
+    copyTruncated(reply->client_id, boundedView(req.client_id));
+    reply->estimator = req.estimator;
+    reply->command = req.command;
+
+    std::int32_t code = 0;
+    std::string problem;
+    ControlOrder order;
+    const auto command = wire::commandFromCode(req.command);
+    if (req.estimator != canyon_v1_ESTIMATOR_ALL) order.estimator = estimatorKindFromWire(req.estimator);
+    if (id.empty()) {
+      code = canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID;
+      problem = "vehicle_id is empty";
+    } else if (!command) {
+      code = canyon_v1_DIAGNOSTIC_UNKNOWN_CODE;
+      problem = fmt::format("unknown command code {} (get_window 0, set_window 1, enable 2, disable 3, reset 4)",
+                            int{req.command});
+    } else if (req.estimator != canyon_v1_ESTIMATOR_ALL && !order.estimator) {
+      code = canyon_v1_DIAGNOSTIC_UNKNOWN_CODE;
+      problem = fmt::format("unknown estimator code {} (ekf-lc 0, ekf-tc 1, fgo-lc 2, fgo-tc 3, all 255)",
+                            int{req.estimator});
+    } else if (*command == wire::Command::SetWindow && !req.batch && !(std::isfinite(req.window_s) && req.window_s >= 0)) {
+      code = canyon_v1_DIAGNOSTIC_INVALID_VALUE;
+      problem = fmt::format("window_s {} is not a number of seconds >= 0 (set batch for an unbounded window)",
+                            req.window_s);
+    } else if (!vehicles_.count(id)) {
+      code = canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID;
+      std::string known;
+      for (const auto& [k, v] : vehicles_) known += (known.empty() ? "" : ", ") + k;
+      problem = fmt::format("unknown vehicle '{}' (this server serves: {})", id, known.empty() ? "none yet" : known);
+    }
+    Vehicle* v = nullptr;
+    if (problem.empty()) {
+      v = vehicles_.at(id).get();
+      order.command = controlCommandOf(*command);
+      order.window_s = req.batch ? std::numeric_limits<double>::infinity() : req.window_s;
+      const ControlOutcome outcome = v->session.control(order);
+      reply->ok = outcome.ok;
+      copyTruncated(reply->reason, outcome.reason);
+      reply->batch = std::isinf(outcome.window_s);
+      reply->window_s = reply->batch ? 0.0 : outcome.window_s;
+      reply->enabled = outcome.enabled;
+      reply->time_ns = v->session.newestEpochTime();
+      if (!outcome.ok) {
+        code = canyon_v1_DIAGNOSTIC_INVALID_VALUE;
+        problem = outcome.reason;
+      } else {
+        spdlog::info("vehicle '{}': {} {} -> window {}, {}", id, wire::commandName(*command),
+                     order.estimator ? std::string(estimatorName(*order.estimator)) : std::string("all"),
+                     windowText(outcome.window_s), outcome.enabled ? "enabled" : "disabled");
+      }
+    } else {
+      reply->ok = false;
+      copyTruncated(reply->reason, problem);
+      // Nothing changed; a known vehicle's reply still says what is in force.
+      if (const auto it = vehicles_.find(id); it != vehicles_.end()) {
+        v = it->second.get();
+        ControlOrder get;
+        get.estimator = order.estimator;
+        const ControlOutcome now = v->session.control(get);
+        reply->batch = std::isinf(now.window_s);
+        reply->window_s = reply->batch ? 0.0 : now.window_s;
+        reply->enabled = now.enabled;
+        reply->time_ns = v->session.newestEpochTime();
+      }
+    }
+    if (!problem.empty()) diagnose(v, topics::kControlRequest, WireHeader{id, req.time_ns, req.seq}, code, problem);
+    reply->seq = v ? v->reply_seq++ : unattached_reply_seq_++;
+    writeOrCount(reply_writer_, reply);
+  }
+}
+
+void Server::publishStatusIfDue(Clock::time_point now, bool force) {
+  if (!force && now < next_status_) return;
+  next_status_ = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.status_period_s));
+  const double uptime = std::chrono::duration<double>(now - started_).count();
+  const std::uint64_t memory = residentMemoryBytes();
+  for (auto& [id, v] : vehicles_) {
+    OwnedSample<canyon_v1_Status> status;
+    copyTruncated(status->vehicle_id, id);
+    copyTruncated(status->server_id, server_id_);
+    status->time_ns = v->session.newestEpochTime();
+    status->seq = v->status_seq++;
+    status->uptime_s = uptime;
+    status->memory_bytes = memory;
+    const std::vector<EstimatorState> states = v->session.estimatorStates();
+    allocateSequence(status->estimators, static_cast<std::uint32_t>(states.size()));
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      canyon_v1_EstimatorStatus& e = status->estimators._buffer[i];
+      e.estimator = wireEstimatorCode(states[i].kind);
+      e.enabled = states[i].enabled;
+      e.batch = isFactorGraph(states[i].kind) && std::isinf(states[i].window_s);
+      e.window_s = e.batch ? 0.0 : states[i].window_s;
+      e.states = static_cast<std::uint32_t>(states[i].states);
+      e.factors = static_cast<std::uint32_t>(states[i].factors);
+      e.updates = states[i].updates;
+      e.latency_p50_us = states[i].latency_p50_s * 1e6;
+      e.latency_p99_us = states[i].latency_p99_s * 1e6;
+    }
+    auto counts = [](canyon_v1_TopicCounts& out, const TopicCounts& in) {
+      out.received = in.loss.received();
+      out.rejected = in.rejected;
+      out.lost = in.loss.lost();
+    };
+    counts(status->imu, v->imu);
+    counts(status->pseudorange_epoch, v->epochs);
+    counts(status->position_fix, v->fixes);
+    status_writer_.write(status);
+  }
+}
+
+void Server::shutdown() {
+  const Clock::time_point start = Clock::now();
+  const auto budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.shutdown_timeout_s));
+  const Clock::time_point deadline = start + budget;
+  spdlog::info("stopping: draining input, processing pending epochs");
+  // Whatever arrived before the stop: take until the readers are empty (bounded by the deadline).
+  int passes = 0;
+  while (Clock::now() < deadline) {
+    const std::uint64_t before = totals_.imu_received + totals_.epochs_received + totals_.fixes_received;
+    const Clock::time_point now = Clock::now();
+    const bool drained = takeImu(now) & takePseudoranges(now) & takeFixes(now);
+    stepVehicles(now, drained, false);
+    ++passes;
+    if (drained && before == totals_.imu_received + totals_.epochs_received + totals_.fixes_received) break;
+  }
+  stepVehicles(Clock::now(), true, true);  // epochs still waiting for IMU: process them now
+  takeControl();
+  publishStatusIfDue(Clock::now(), true);
+  // Nothing in flight may be lost: wait for every reader to acknowledge (bounded).
+  const auto remaining = [&] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::max(Clock::duration::zero(), deadline - Clock::now()));
+  };
+  bool acked = true;
+  acked &= ack_writer_.waitForAcks(remaining());
+  acked &= estimate_writer_.waitForAcks(remaining());
+  acked &= window_writer_.waitForAcks(remaining());
+  acked &= final_writer_.waitForAcks(remaining());
+  acked &= residuals_writer_.waitForAcks(remaining());
+  acked &= diagnostic_writer_.waitForAcks(remaining());
+  acked &= status_writer_.waitForAcks(remaining());
+  acked &= reply_writer_.waitForAcks(remaining());
+  spdlog::info("stopped after {} drain passes: {} IMU samples, {} pseudorange epochs, {} fixes received; {} epochs "
+               "processed, {} samples rejected, {} lost; outputs {}acknowledged",
+               passes, totals_.imu_received, totals_.epochs_received, totals_.fixes_received, totals_.epochs_processed,
+               totals_.rejected, totals_.lost, acked ? "" : "NOT all ");
+}
+
+}  // namespace canyon

@@ -1,0 +1,133 @@
+#include "server/time_aligner.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "idl/canyon.h"
+
+namespace canyon {
+namespace {
+
+constexpr std::size_t kRememberedEpochs = 256;  // per vehicle, for telling duplicates from late epochs
+
+WallClock::duration toDuration(double seconds) {
+  return std::chrono::duration_cast<WallClock::duration>(std::chrono::duration<double>(seconds));
+}
+
+}  // namespace
+
+TimeAligner::TimeAligner(AlignmentOptions options) : options_(options) {}
+
+std::optional<Rejection> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
+  if (!first_seen_) first_seen_ = now;
+  const GpsNanos t = imu.sample.time;
+  if ((last_released_imu_ && t == *last_released_imu_) || imu_.count(t)) {
+    return Rejection{canyon_v1_DIAGNOSTIC_DUPLICATE,
+                     fmt::format("IMU sample at {:.3f} s has the time of one already received", toSeconds(t))};
+  }
+  if (processed_until_ && t <= *processed_until_) {
+    return Rejection{canyon_v1_DIAGNOSTIC_OUT_OF_ORDER,
+                     fmt::format("IMU sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
+                                 "was already processed (it came too late to be sorted in)",
+                                 toSeconds(t), toSeconds(*processed_until_))};
+  }
+  imu_.emplace(t, imu);
+  if (!newest_imu_ || t > *newest_imu_) newest_imu_ = t;
+  last_imu_arrival_ = now;
+  return std::nullopt;
+}
+
+std::optional<Rejection> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
+  if (!first_seen_) first_seen_ = now;
+  const GpsNanos t = epoch.time();
+  const GnssSource source = epoch.source();
+  bool duplicate = recentlyReleased(source, t);
+  for (auto [it, end] = pending_.equal_range(t); it != end && !duplicate; ++it)
+    duplicate = it->second.epoch.source() == source;
+  if (duplicate) {
+    return Rejection{canyon_v1_DIAGNOSTIC_DUPLICATE, fmt::format("{} at {:.3f} s has the time of one already received",
+                                                                 gnssSourceName(source), toSeconds(t))};
+  }
+  pending_.emplace(t, Pending{std::move(epoch), now});
+  return std::nullopt;
+}
+
+bool TimeAligner::ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const {
+  const GpsNanos t = p.epoch.time();
+  if (processed_until_ && t <= *processed_until_) return true;  // its IMU is all out already
+  // The IMU stream has passed it by more than the reorder window, so samples at or before t that
+  // were merely swapped in transit have arrived too.
+  if (newest_imu_ && *newest_imu_ > t + fromSeconds(options_.reorder_window_s)) return true;
+  if (!holds_may_expire) return false;
+  const auto hold = toDuration(options_.imu_hold_s);
+  if (now - p.arrival >= hold) return true;                     // waited long enough
+  const WallClock::time_point last_imu = last_imu_arrival_ ? *last_imu_arrival_ : *first_seen_;
+  return now - last_imu >= hold;                                // no IMU (any more)
+}
+
+void TimeAligner::releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out) {
+  while (!imu_.empty() && imu_.begin()->first <= t) {
+    const GpsNanos time = imu_.begin()->first;
+    out.emplace_back(std::move(imu_.begin()->second));
+    imu_.erase(imu_.begin());
+    last_released_imu_ = time;
+    if (!processed_until_ || time > *processed_until_) processed_until_ = time;
+  }
+}
+
+void TimeAligner::release(WallClock::time_point now, bool holds_may_expire, bool flush,
+                          std::vector<AlignedSample>& out) {
+  while (!pending_.empty()) {
+    const auto it = pending_.begin();
+    const bool overflow = pending_.size() > options_.max_pending_epochs;
+    if (!flush && !overflow && !ready(it->second, now, holds_may_expire)) break;
+    const GpsNanos t = it->first;
+    releaseImuUpTo(t, out);
+    if (!processed_until_ || t > *processed_until_) processed_until_ = t;
+    rememberReleased(it->second.epoch.source(), t);
+    out.emplace_back(std::move(it->second.epoch));
+    pending_.erase(it);
+  }
+  if (flush) {
+    if (!imu_.empty()) releaseImuUpTo(imu_.rbegin()->first, out);
+    return;
+  }
+  if (newest_imu_ && !imu_.empty()) {
+    // Out of the reorder buffer once reorder_window_s older than the newest sample; never past
+    // an epoch still waiting (the samples after it must follow it).
+    GpsNanos limit = *newest_imu_ - fromSeconds(options_.reorder_window_s);
+    if (!pending_.empty()) limit = std::min(limit, pending_.begin()->first);
+    releaseImuUpTo(limit, out);
+  }
+  while (imu_.size() > options_.max_buffered_imu) releaseImuUpTo(imu_.begin()->first, out);
+}
+
+std::optional<WallClock::time_point> TimeAligner::nextHoldExpiry() const {
+  if (pending_.empty()) return std::nullopt;
+  const auto hold = toDuration(options_.imu_hold_s);
+  const WallClock::time_point last_imu = last_imu_arrival_ ? *last_imu_arrival_ : *first_seen_;
+  return std::min(pending_.begin()->second.arrival, last_imu) + hold;
+}
+
+void TimeAligner::rememberReleased(GnssSource source, GpsNanos t) {
+  recent_.emplace_back(source, t);
+  if (recent_.size() > kRememberedEpochs) recent_.pop_front();
+}
+
+bool TimeAligner::recentlyReleased(GnssSource source, GpsNanos t) const {
+  return std::find(recent_.begin(), recent_.end(), std::make_pair(source, t)) != recent_.end();
+}
+
+void TimeAligner::reset() {
+  imu_.clear();
+  processed_until_.reset();
+  last_released_imu_.reset();
+  newest_imu_.reset();
+  first_seen_.reset();
+  last_imu_arrival_.reset();
+  pending_.clear();
+  recent_.clear();
+}
+
+}  // namespace canyon

@@ -1,0 +1,81 @@
+#pragma once
+// TimeAligner: puts the IMU and GNSS samples of one vehicle, as they arrive over DDS (two topics,
+// no order between them, a few samples swapped now and then), into the order the estimators and
+// the offline runner use: every IMU sample at or before t, then the GNSS epoch at t.
+//
+//  - IMU samples wait in a small reorder buffer (reorder_window_s of data time) and leave it in
+//    time order. A sample at or before what already left (or before an epoch already processed)
+//    is refused as out of order; one with the time of a sample already held, as a duplicate.
+//  - A GNSS epoch at t leaves when the vehicle's IMU has passed t (a sample newer than
+//    t + reorder_window_s arrived: with the default 0.02 s, two samples at 100 Hz),
+//    when the vehicle sends no IMU (none for imu_hold_s of wall time), or when it has waited
+//    imu_hold_s itself; the IMU at or before t leaves just before it. An epoch older than the
+//    IMU already processed leaves at once: the estimators treat it as late.
+//  - The same (source, time) twice is refused as a duplicate.
+// Wall time is passed in, so behaviour is deterministic under test.
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "server/gnss_epoch.h"
+#include "server/rejection.h"
+#include "server/server_options.h"
+#include "solver/measurements.h"
+
+namespace canyon {
+
+using WallClock = std::chrono::steady_clock;
+
+struct SequencedImu {
+  std::uint64_t seq = 0;
+  ImuSample sample;
+};
+
+using AlignedSample = std::variant<SequencedImu, GnssEpoch>;
+
+class TimeAligner {
+ public:
+  explicit TimeAligner(AlignmentOptions options);
+
+  // nullopt when accepted (held until it can be released), else why not.
+  std::optional<Rejection> addImu(const SequencedImu& imu, WallClock::time_point now);
+  std::optional<Rejection> addEpoch(GnssEpoch epoch, WallClock::time_point now);
+
+  // Appends what may go to the estimators now, in processing order. `holds_may_expire`: the
+  // caller has taken everything its readers had, so an epoch still waiting for IMU after
+  // imu_hold_s is really waiting for nothing. `flush`: release everything (shutdown, reset).
+  void release(WallClock::time_point now, bool holds_may_expire, bool flush, std::vector<AlignedSample>& out);
+
+  // When the first waiting epoch's hold expires (nullopt when none waits), for the caller's wait.
+  std::optional<WallClock::time_point> nextHoldExpiry() const;
+  std::size_t pendingEpochs() const { return pending_.size(); }
+  std::size_t bufferedImu() const { return imu_.size(); }
+  // Forgets everything (buffers, clocks, what was released): a reset vehicle starts over.
+  void reset();
+
+ private:
+  struct Pending {
+    GnssEpoch epoch;
+    WallClock::time_point arrival;
+  };
+  bool ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const;
+  void releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out);
+  void rememberReleased(GnssSource source, GpsNanos t);
+  bool recentlyReleased(GnssSource source, GpsNanos t) const;
+
+  AlignmentOptions options_;
+  std::map<GpsNanos, SequencedImu> imu_;          // held IMU, by time
+  std::optional<GpsNanos> processed_until_;       // IMU at or before this is done with
+  std::optional<GpsNanos> last_released_imu_;
+  std::optional<GpsNanos> newest_imu_;             // newest IMU time received
+  std::optional<WallClock::time_point> first_seen_;
+  std::optional<WallClock::time_point> last_imu_arrival_;
+  std::multimap<GpsNanos, Pending> pending_;       // GNSS epochs by time (arrival order at ties)
+  std::deque<std::pair<GnssSource, GpsNanos>> recent_;  // bounded memory of released epochs
+};
+
+}  // namespace canyon

@@ -1,0 +1,190 @@
+#include "server/vehicle_session.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "idl/canyon.h"
+#include "solver/estimation/fgo_estimator.h"
+
+namespace canyon {
+bool EpochOutcome::usedByAny() const {
+  for (const EstimatorOutcome& e : estimators)
+    if (e.result.accepted) return true;
+  return false;
+}
+
+VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
+    : id_(std::move(vehicle_id)), options_(std::move(options)), aligner_(options_.alignment) {
+  for (EstimatorKind kind : kAllEstimators) {
+    Slot& s = slot(kind);
+    s.latency = LatencyWindow(options_.latency_samples);
+    s.window_s = isFactorGraph(kind) ? options_.estimator.smoother.window_s : 0.0;
+  }
+  for (EstimatorKind kind : options_.estimators) start(kind);
+}
+
+void VehicleSession::start(EstimatorKind kind) {
+  Slot& s = slot(kind);
+  s.estimator = Estimator::create(kind, options_.estimator);
+  if (isFactorGraph(kind)) s.estimator->setWindow(s.window_s);
+}
+
+std::optional<Rejection> VehicleSession::addImu(const SequencedImu& imu, WallClock::time_point now) {
+  return aligner_.addImu(imu, now);
+}
+
+std::optional<Rejection> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
+  return aligner_.addEpoch(std::move(epoch), now);
+}
+
+SessionStep VehicleSession::step(WallClock::time_point now, bool holds_may_expire, bool flush) {
+  std::vector<AlignedSample> released;
+  aligner_.release(now, holds_may_expire, flush, released);
+  SessionStep step;
+  for (const AlignedSample& item : released) {
+    if (const auto* imu = std::get_if<SequencedImu>(&item)) {
+      feedImu(*imu, step);
+    } else {
+      feedEpoch(std::get<GnssEpoch>(item), step);
+    }
+  }
+  return step;
+}
+
+void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
+  std::optional<std::string> refused;
+  for (EstimatorKind kind : kAllEstimators) {
+    Slot& s = slot(kind);
+    if (!s.estimator) continue;
+    std::string why;
+    if (!s.estimator->addImu(imu.sample, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
+  }
+  if (refused) {
+    step.imu_rejections.push_back({imu.seq, imu.sample.time, {canyon_v1_DIAGNOSTIC_REJECTED_BY_MODEL, *refused}});
+  }
+}
+
+void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
+  EpochOutcome outcome;
+  outcome.source = epoch.source();
+  outcome.seq = epoch.seq;
+  outcome.time = epoch.time();
+  const Coupling wanted = outcome.source == GnssSource::Pseudoranges ? Coupling::Tight : Coupling::Loose;
+  if (const auto* pr = std::get_if<PseudorangeEpoch>(&epoch.data)) {
+    for (const SatelliteObservation& o : pr->observations) systems_seen_ |= static_cast<std::uint8_t>(1u << index(o.system));
+  }
+  for (EstimatorKind kind : kAllEstimators) {
+    Slot& s = slot(kind);
+    if (!s.estimator || couplingOf(kind) != wanted) continue;
+    EstimatorOutcome e;
+    e.kind = kind;
+    e.window_s = s.window_s;
+    if (const auto* pr = std::get_if<PseudorangeEpoch>(&epoch.data)) {
+      e.result = s.estimator->addPseudoranges(*pr);
+    } else {
+      e.result = s.estimator->addFix(std::get<PositionFix>(epoch.data));
+    }
+    if (e.result.accepted) {
+      ++s.updates;
+      s.latency.add(e.result.seconds);
+    }
+    outcome.estimators.push_back(std::move(e));
+  }
+  if (outcome.time > newest_epoch_time_) newest_epoch_time_ = outcome.time;
+  step.epochs.push_back(std::move(outcome));
+}
+
+double VehicleSession::window(EstimatorKind kind) const { return slot(kind).window_s; }
+
+const Estimator* VehicleSession::estimator(EstimatorKind kind) const { return slot(kind).estimator.get(); }
+
+ControlOutcome VehicleSession::describe(std::optional<EstimatorKind> kind) const {
+  ControlOutcome out;
+  out.ok = true;
+  if (kind) {
+    out.window_s = slot(*kind).window_s;
+    out.enabled = slot(*kind).estimator != nullptr;
+    return out;
+  }
+  // All four: the window of the factor graphs (fgo-tc's when they differ), enabled if any is.
+  out.window_s = slot(EstimatorKind::FgoTc).window_s;
+  for (EstimatorKind k : kAllEstimators) out.enabled = out.enabled || slot(k).estimator != nullptr;
+  return out;
+}
+
+ControlOutcome VehicleSession::control(const ControlOrder& order) {
+  auto refuse = [&](std::string reason) {
+    ControlOutcome out = describe(order.estimator);
+    out.ok = false;
+    out.reason = std::move(reason);
+    return out;
+  };
+  std::vector<EstimatorKind> targets;
+  if (order.estimator) {
+    targets.push_back(*order.estimator);
+  } else {
+    targets.assign(std::begin(kAllEstimators), std::end(kAllEstimators));
+  }
+  switch (order.command) {
+    case ControlCommand::GetWindow:
+      break;
+    case ControlCommand::SetWindow: {
+      if (std::isnan(order.window_s) || order.window_s < 0)
+        return refuse(fmt::format("window {} is not a number of seconds >= 0 (or batch)", order.window_s));
+      if (order.estimator && !isFactorGraph(*order.estimator))
+        return refuse(fmt::format("{} is a filter: it has no window", estimatorName(*order.estimator)));
+      for (EstimatorKind k : targets) {
+        if (!isFactorGraph(k)) continue;
+        Slot& s = slot(k);
+        s.window_s = order.window_s;
+        // Takes effect at the estimator's next update, i.e. before the next epoch.
+        if (s.estimator) s.estimator->setWindow(order.window_s);
+      }
+      break;
+    }
+    case ControlCommand::Enable:
+      for (EstimatorKind k : targets)
+        if (!slot(k).estimator) start(k);
+      break;
+    case ControlCommand::Disable:
+      for (EstimatorKind k : targets) slot(k).estimator.reset();
+      break;
+    case ControlCommand::Reset:
+      for (EstimatorKind k : targets)
+        if (slot(k).estimator) start(k);
+      if (!order.estimator) {
+        // The whole vehicle starts over: the stream may begin again at any time.
+        aligner_.reset();
+        newest_epoch_time_ = 0;
+        systems_seen_ = 0;
+      }
+      break;
+  }
+  return describe(order.estimator);
+}
+
+std::vector<EstimatorState> VehicleSession::estimatorStates() const {
+  std::vector<EstimatorState> out;
+  for (EstimatorKind kind : kAllEstimators) {
+    const Slot& s = slot(kind);
+    EstimatorState st;
+    st.kind = kind;
+    st.enabled = s.estimator != nullptr;
+    st.window_s = s.window_s;
+    st.updates = s.updates;
+    st.latency_p50_s = s.latency.percentile(50);
+    st.latency_p99_s = s.latency.percentile(99);
+    if (const auto* fgo = dynamic_cast<const FgoEstimator*>(s.estimator.get())) {
+      st.states = fgo->smoother().activeKeys().size();
+      st.factors = fgo->smoother().activeFactorCount();
+    } else if (s.estimator) {
+      st.states = s.estimator->heldStates().size();
+    }
+    out.push_back(st);
+  }
+  return out;
+}
+
+}  // namespace canyon

@@ -1,0 +1,114 @@
+#pragma once
+// VehicleSession: everything the server keeps for one vehicle id: the time aligner and one
+// estimator per enabled kind, all fed the same aligned stream (IMU to all, pseudorange epochs to
+// the tightly coupled, fixes to the loosely coupled ones) in exactly the order the offline runner
+// feeds them, so that their results are the offline runner's. Control orders (window, enable,
+// disable, reset) apply between epochs, so a change takes effect before the next one.
+// No DDS here: the server translates wire samples into these calls and outcomes into samples.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/control_order.h"
+#include "server/gnss_epoch.h"
+#include "server/latency_window.h"
+#include "server/rejection.h"
+#include "server/server_options.h"
+#include "server/time_aligner.h"
+#include "solver/estimation/estimator.h"
+
+namespace canyon {
+
+struct SessionOptions {
+  std::vector<EstimatorKind> estimators{std::begin(kAllEstimators), std::end(kAllEstimators)};  // enabled at start
+  EstimatorOptions estimator;
+  AlignmentOptions alignment;
+  std::size_t latency_samples = 1000;
+};
+
+// What one estimator made of one epoch.
+struct EstimatorOutcome {
+  EstimatorKind kind = EstimatorKind::EkfLc;
+  EpochResult result;
+  double window_s = 0;  // in force for this epoch (infinity = batch; 0 for a filter)
+};
+
+// One GNSS epoch processed: the outcome of every enabled estimator of its coupling.
+struct EpochOutcome {
+  GnssSource source = GnssSource::Pseudoranges;
+  std::uint64_t seq = 0;
+  GpsNanos time = 0;
+  std::vector<EstimatorOutcome> estimators;
+  bool usedByAny() const;
+};
+
+struct RejectedImu {
+  std::uint64_t seq = 0;
+  GpsNanos time = 0;
+  Rejection rejection;
+};
+
+struct SessionStep {
+  std::vector<EpochOutcome> epochs;
+  std::vector<RejectedImu> imu_rejections;  // refused by the estimators (after the aligner took them)
+};
+
+struct EstimatorState {
+  EstimatorKind kind = EstimatorKind::EkfLc;
+  bool enabled = false;
+  double window_s = 0;
+  std::size_t states = 0;
+  std::size_t factors = 0;
+  std::uint64_t updates = 0;
+  double latency_p50_s = 0;
+  double latency_p99_s = 0;
+};
+
+class VehicleSession {
+ public:
+  VehicleSession(std::string vehicle_id, SessionOptions options);
+
+  const std::string& id() const { return id_; }
+
+  std::optional<Rejection> addImu(const SequencedImu& imu, WallClock::time_point now);
+  std::optional<Rejection> addEpoch(GnssEpoch epoch, WallClock::time_point now);
+  // Feeds the estimators what the aligner releases (see TimeAligner::release).
+  SessionStep step(WallClock::time_point now, bool holds_may_expire, bool flush);
+
+  ControlOutcome control(const ControlOrder& order);
+
+  std::vector<EstimatorState> estimatorStates() const;  // the four kinds, in kind order
+  const Estimator* estimator(EstimatorKind kind) const;  // nullptr when disabled
+  double window(EstimatorKind kind) const;                // infinity = batch; 0 for a filter
+  GpsNanos newestEpochTime() const { return newest_epoch_time_; }
+  // Bit i set: system i (GnssSystem order) appeared in this vehicle's pseudorange epochs.
+  std::uint8_t systemsSeen() const { return systems_seen_; }
+  std::optional<WallClock::time_point> nextHoldExpiry() const { return aligner_.nextHoldExpiry(); }
+  std::size_t pendingEpochs() const { return aligner_.pendingEpochs(); }
+
+ private:
+  struct Slot {
+    std::unique_ptr<Estimator> estimator;  // null: disabled
+    double window_s = 0;
+    LatencyWindow latency;
+    std::uint64_t updates = 0;
+  };
+  Slot& slot(EstimatorKind kind) { return slots_[static_cast<std::size_t>(kind)]; }
+  const Slot& slot(EstimatorKind kind) const { return slots_[static_cast<std::size_t>(kind)]; }
+  void start(EstimatorKind kind);
+  void feedImu(const SequencedImu& imu, SessionStep& step);
+  void feedEpoch(const GnssEpoch& epoch, SessionStep& step);
+  ControlOutcome describe(std::optional<EstimatorKind> kind) const;
+
+  std::string id_;
+  SessionOptions options_;
+  TimeAligner aligner_;
+  std::array<Slot, 4> slots_;
+  GpsNanos newest_epoch_time_ = 0;
+  std::uint8_t systems_seen_ = 0;
+};
+
+}  // namespace canyon

@@ -1,0 +1,27 @@
+#pragma once
+// One factor's rows of the whitened least-squares system  min |J d + r|^2, placed in the
+// elimination order: the Jacobian block of key k covers positions [positions[k], positions[k] +
+// cols). This is what the linear factorisations add, remove and replace.
+#include <vector>
+
+#include "solver/estimation/factor.h"
+
+namespace canyon {
+
+struct LinearizedRows {
+  std::vector<long> positions;  // first position of each key's block, in the factor's key order
+  Linearization lin;            // residual r and Jacobian blocks (whitened, robust-weighted)
+};
+
+// True when both have the same layout and bit-identical Jacobians (a linear factor moved only
+// its right-hand side), so a replacement can leave the factorisation itself untouched.
+bool sameJacobians(const LinearizedRows& a, const LinearizedRows& b);
+
+// The rows' contribution to the gradient side: out[position] += sign * (J^T r) for each entry.
+// `out` must span every position of the rows.
+void addGradient(const LinearizedRows& rows, double sign, std::vector<double>& out);
+
+// Lowest position any block of the rows covers (rows with no blocks give `fallback`).
+long lowestPosition(const LinearizedRows& rows, long fallback);
+
+}  // namespace canyon

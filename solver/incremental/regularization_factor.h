@@ -1,0 +1,20 @@
+#pragma once
+// A weak linear prior that keeps directions nothing else determines finite:
+// e = [x_1; ...; x_n] - x0 (the keys' states stacked), square-root information W (m x dim), one
+// row per undetermined direction. The incremental smoother adds one when a new state arrives
+// without enough information and reports the directions as rank deficiency.
+#include "solver/estimation/factor.h"
+
+namespace canyon {
+
+class RegularizationFactor final : public Factor {
+ public:
+  RegularizationFactor(std::vector<StateKey> keys, VecX x0, MatX sqrt_information);
+  std::string_view type() const override { return "regularization"; }
+  void evaluate(const std::vector<const VecX*>& states, VecX& error, std::vector<MatX>* jacobians) const override;
+
+ private:
+  VecX x0_;
+};
+
+}  // namespace canyon

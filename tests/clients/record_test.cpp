@@ -1,0 +1,213 @@
+// canyon-record against a fake server over DDS (loopback config, test domain): it records every
+// estimate, final state, residual and status of its vehicle, stops after N epochs or on a
+// signal with everything the readers held, continues a recording without duplicates, refuses to
+// overwrite one, and a window set with canyon-ctl shows in the recorded estimates and status.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include "child_process.h"
+#include "fake_server.h"
+#include "solver/evaluation/recording_reader.h"
+
+namespace canyon {
+namespace {
+
+using namespace std::chrono_literals;
+constexpr double kOrigin[3] = {-2418193.2, 5386020.1, 2405091.7};
+constexpr std::int64_t kSecond = 1'000'000'000;
+constexpr std::int64_t kT0 = 1'330'581'600 * kSecond;
+
+class RecordTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    participant_ = std::make_unique<Participant>(test::clientTestDomain());
+    vehicle_ = "rec-" + std::to_string(::getpid());
+    server_ = std::make_unique<test::FakeServer>(*participant_, vehicle_);
+    work_ = test::freshDirectory(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  std::vector<std::string> recordArgs(std::vector<std::string> extra) {
+    std::vector<std::string> args = {"-o", work_ + "/rec", "--vehicle", vehicle_, "--domain",
+                                     std::to_string(test::clientTestDomain())};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
+  std::unique_ptr<test::ChildProcess> startRecorder(std::vector<std::string> extra, const std::string& log) {
+    auto child = std::make_unique<test::ChildProcess>(CANYON_RECORD_EXE, recordArgs(extra), work_ + "/" + log);
+    // Ready once it says so (its readers exist, its signal handlers are in place); a recorder
+    // killed earlier may still count as matched until its lease expires, so matching alone is
+    // not enough.
+    for (int i = 0; i < 200 && child->running() && child->err().find("canyon-record: recording") == std::string::npos; ++i)
+      std::this_thread::sleep_for(50ms);
+    EXPECT_TRUE(server_->waitForRecorder(10s)) << "canyon-record did not subscribe: " << child->err();
+    return child;
+  }
+  void publishEpochs(int first, int last) {
+    for (int k = first; k <= last; ++k) server_->publishEpoch(kT0 + k * kSecond, kOrigin, k > 1 ? kT0 + (k - 1) * kSecond : -1);
+  }
+  std::unique_ptr<Participant> participant_;
+  std::string vehicle_;
+  std::unique_ptr<test::FakeServer> server_;
+  std::string work_;
+};
+
+std::map<EstimatorKind, int> countByEstimator(const std::vector<RecordedEstimate>& rows, EstimateRowKind kind) {
+  std::map<EstimatorKind, int> n;
+  for (const auto& r : rows)
+    if (r.kind == kind) ++n[r.estimator];
+  return n;
+}
+
+TEST_F(RecordTest, StopsByItselfAfterTheFgoTcEpochsWithEveryRowOfThem) {
+  auto recorder = startRecorder({"--epochs", "3", "--linger", "1", "--sqlite", work_ + "/rec.sqlite"}, "record");
+  server_->publishStatus(kT0);
+  publishEpochs(1, 3);
+  const auto status = recorder->wait(30s);
+  ASSERT_TRUE(status.has_value()) << "canyon-record did not stop after 3 epochs: " << recorder->err();
+  EXPECT_EQ(*status, 0) << recorder->err();
+  EXPECT_NE(recorder->err().find("stopped (3 epochs)"), std::string::npos) << recorder->err();
+
+  const Recording rec = readRecording(work_ + "/rec");
+  const auto realtime = countByEstimator(rec.estimates, EstimateRowKind::RealTime);
+  for (EstimatorKind k : kAllEstimators) EXPECT_EQ(realtime.count(k) ? realtime.at(k) : 0, 3) << estimatorName(k);
+  EXPECT_EQ(countByEstimator(rec.estimates, EstimateRowKind::Final)[EstimatorKind::FgoTc], 2);
+  EXPECT_EQ(rec.residuals.size(), 3u * (2 * 2 + 2 * 3));  // TC: 2 satellites, LC: 3 axes
+  EXPECT_EQ(rec.status.size(), 4u);
+  for (const auto& e : rec.estimates) {
+    if (e.kind != EstimateRowKind::RealTime) continue;
+    EXPECT_EQ(e.window_s, isFactorGraph(e.estimator) ? 30.0 : 0.0);
+    EXPECT_EQ(e.clock[0].has_value(), couplingOf(e.estimator) == Coupling::Tight);
+    ASSERT_TRUE(e.position_covariance.has_value());
+    EXPECT_EQ((*e.position_covariance)(1, 1), 4.0);
+  }
+  // The LC residual (1, 2, 3) m in ENU becomes ECEF rows of the same length.
+  std::map<std::pair<int, GpsNanos>, double> squared;
+  for (const auto& r : rec.residuals)
+    if (!r.system) squared[{static_cast<int>(r.estimator), r.time}] += r.residual * r.residual;
+  ASSERT_EQ(squared.size(), 6u);
+  for (const auto& [key, s] : squared) EXPECT_NEAR(std::sqrt(s), std::sqrt(14.0), 1e-9);
+
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((work_ + "/rec.sqlite").c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT (SELECT COUNT(*) FROM estimates), (SELECT COUNT(*) FROM residuals), "
+                                   "(SELECT COUNT(*) FROM status)", -1, &st, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int64(st, 0), static_cast<std::int64_t>(rec.estimates.size()));
+  EXPECT_EQ(sqlite3_column_int64(st, 1), static_cast<std::int64_t>(rec.residuals.size()));
+  EXPECT_EQ(sqlite3_column_int64(st, 2), static_cast<std::int64_t>(rec.status.size()));
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+}
+
+TEST_F(RecordTest, SigtermKeepsEverySampleTheReadersHeldAndOnlyTheChosenVehicle) {
+  test::FakeServer other(*participant_, vehicle_ + "-b");
+  auto recorder = startRecorder({}, "record");
+  ASSERT_TRUE(other.waitForRecorder(10s));
+  publishEpochs(1, 4);
+  other.publishEpoch(kT0 + kSecond, kOrigin);
+  ASSERT_TRUE(server_->waitForAcks(10s));  // every sample is in the recorder's readers
+  ASSERT_TRUE(other.waitForAcks(10s));
+  recorder->signal(SIGTERM);
+  const auto status = recorder->wait(20s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(*status, 0) << recorder->err();
+  const Recording rec = readRecording(work_ + "/rec");
+  EXPECT_EQ(countByEstimator(rec.estimates, EstimateRowKind::RealTime)[EstimatorKind::EkfLc], 4);
+  EXPECT_EQ(rec.estimates.size(), 4u * 4 + 3);
+  for (const auto& e : rec.estimates) EXPECT_EQ(e.vehicle_id, vehicle_);
+}
+
+TEST_F(RecordTest, RestartWithAppendContinuesWithoutDuplicatesAndWithoutItIsRefused) {
+  auto first = startRecorder({}, "first");
+  server_->publishStatus(kT0 + 2 * kSecond);
+  publishEpochs(1, 2);
+  ASSERT_TRUE(server_->waitForAcks(10s));
+  first->signal(SIGINT);
+  ASSERT_EQ(first->wait(20s).value_or(-1), 0) << first->err();
+  first.reset();
+
+  const auto refused = test::run(CANYON_RECORD_EXE, recordArgs({"--duration", "1"}), work_ + "/refused");
+  EXPECT_EQ(refused.status, 1) << refused.err;
+  EXPECT_NE(refused.err.find("already there"), std::string::npos) << refused.err;
+
+  // The restarted recorder receives the last status again (TRANSIENT_LOCAL): it must not repeat it.
+  auto second = startRecorder({"--append"}, "second");
+  publishEpochs(2, 4);  // epoch 2 again, as a server that re-sends would
+  ASSERT_TRUE(server_->waitForAcks(10s));
+  second->signal(SIGTERM);
+  ASSERT_EQ(second->wait(20s).value_or(-1), 0) << second->err();
+  EXPECT_NE(second->err().find("duplicates skipped"), std::string::npos);
+
+  const Recording rec = readRecording(work_ + "/rec");
+  EXPECT_EQ(countByEstimator(rec.estimates, EstimateRowKind::RealTime)[EstimatorKind::FgoTc], 4);
+  EXPECT_EQ(countByEstimator(rec.estimates, EstimateRowKind::Final)[EstimatorKind::FgoTc], 3);
+  EXPECT_EQ(rec.status.size(), 4u);
+  EXPECT_EQ(rec.residuals.size(), 4u * (2 * 2 + 2 * 3));
+}
+
+TEST_F(RecordTest, KilledRecorderLeavesAReadableRecordingOfWholeRows) {
+  auto recorder = startRecorder({}, "record");
+  publishEpochs(1, 20);
+  ASSERT_TRUE(server_->waitForAcks(10s));
+  recorder->signal(SIGKILL);
+  ASSERT_TRUE(recorder->wait(10s).has_value());
+  try {
+    readRecording(work_ + "/rec");
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "the killed recorder left an unreadable recording: " << e.what();
+  }
+  auto again = startRecorder({"--append"}, "again");
+  again->signal(SIGTERM);
+  EXPECT_EQ(again->wait(20s).value_or(-1), 0) << again->err();
+}
+
+TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt) {
+  auto recorder = startRecorder({}, "record");
+  publishEpochs(1, 2);
+  server_->publishStatus(kT0 + 2 * kSecond);
+  const auto ctl = test::run(CANYON_CTL_EXE,
+                             {"--domain", std::to_string(test::clientTestDomain()), "--timeout", "10", "--vehicle",
+                              vehicle_, "--estimator", "fgo-tc", "set-window", "10", "--json"},
+                             work_ + "/ctl");
+  ASSERT_EQ(ctl.status, 0) << ctl.err;
+  EXPECT_NE(ctl.out.find("\"window_s\":10,\"batch\":false"), std::string::npos) << ctl.out;
+  server_->publishStatus(kT0 + 2 * kSecond + 1);
+  publishEpochs(3, 4);
+  ASSERT_TRUE(server_->waitForAcks(10s));
+  recorder->signal(SIGTERM);
+  ASSERT_EQ(recorder->wait(20s).value_or(-1), 0) << recorder->err();
+
+  const Recording rec = readRecording(work_ + "/rec");
+  int checked = 0;
+  for (const auto& e : rec.estimates) {
+    if (e.kind != EstimateRowKind::RealTime) continue;
+    if (e.estimator == EstimatorKind::FgoTc) {
+      EXPECT_EQ(e.window_s, e.time <= kT0 + 2 * kSecond ? 30.0 : 10.0) << e.time;
+      ++checked;
+    }
+    if (e.estimator == EstimatorKind::FgoLc) {
+      EXPECT_EQ(e.window_s, 30.0);
+    }
+  }
+  EXPECT_EQ(checked, 4);
+  std::vector<double> fgo_tc_status;
+  for (const auto& s : rec.status)
+    if (s.estimator == EstimatorKind::FgoTc) fgo_tc_status.push_back(s.window_s);
+  EXPECT_EQ(fgo_tc_status, (std::vector<double>{30.0, 10.0}));
+}
+
+TEST_F(RecordTest, UnwritableOutputExitsOneAndSaysWhere) {
+  const auto r = test::run(CANYON_RECORD_EXE, {"-o", "/proc/canyon-cannot-write-here", "--duration", "1"},
+                           work_ + "/unwritable");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("/proc/canyon-cannot-write-here"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace canyon

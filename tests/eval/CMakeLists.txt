@@ -1,0 +1,11 @@
+# End-to-end check of the evaluation path: a short simulated log through canyon-offline --record
+# and canyon-eval (tables equal to canyon-offline's, every plot made, bad inputs refused).
+if(TARGET canyon-eval AND TARGET canyon-offline AND TARGET canyon_sim)
+  add_executable(canyon_eval_simulate simulate_with_errors_main.cpp)
+  target_link_libraries(canyon_eval_simulate PRIVATE canyon_sim canyon_eval fmt::fmt)
+  add_test(NAME eval.offline_record_then_eval
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/offline_record_then_eval.sh
+                   $<TARGET_FILE:canyon_eval_simulate> $<TARGET_FILE:canyon-offline> $<TARGET_FILE:canyon-eval>
+                   ${CMAKE_CURRENT_BINARY_DIR}/offline_record_then_eval)
+  set_tests_properties(eval.offline_record_then_eval PROPERTIES LABELS eval TIMEOUT 900)
+endif()

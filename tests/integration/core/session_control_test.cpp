@@ -1,0 +1,83 @@
+// Control orders on a VehicleSession: the window in force is reported back, a filter has no
+// window, invalid windows are refused with the reason, disable/enable/reset do what they say.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "server/vehicle_session.h"
+
+namespace canyon {
+namespace {
+
+constexpr double kBatch = std::numeric_limits<double>::infinity();
+
+SessionOptions defaults() {
+  SessionOptions o;
+  o.estimator.smoother.window_s = 30;
+  return o;
+}
+
+TEST(SessionControl, SetWindowReportsTheWindowNowInForceAndGetWindowReadsIt) {
+  VehicleSession s("car", defaults());
+  const ControlOutcome set = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 10.0});
+  ASSERT_TRUE(set.ok) << set.reason;
+  EXPECT_EQ(set.window_s, 10.0);
+  EXPECT_TRUE(set.enabled);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), 10.0);
+  EXPECT_EQ(s.window(EstimatorKind::FgoLc), 30.0) << "only the addressed estimator changes";
+  const ControlOutcome get = s.control({ControlCommand::GetWindow, EstimatorKind::FgoTc, 0});
+  EXPECT_TRUE(get.ok);
+  EXPECT_EQ(get.window_s, 10.0);
+}
+
+TEST(SessionControl, BatchForAllSetsEveryFactorGraph) {
+  VehicleSession s("car", defaults());
+  const ControlOutcome out = s.control({ControlCommand::SetWindow, std::nullopt, kBatch});
+  ASSERT_TRUE(out.ok);
+  EXPECT_TRUE(std::isinf(out.window_s));
+  EXPECT_TRUE(std::isinf(s.estimator(EstimatorKind::FgoLc)->window()));
+  EXPECT_TRUE(std::isinf(s.estimator(EstimatorKind::FgoTc)->window()));
+}
+
+TEST(SessionControl, WindowOfAFilterAndNegativeOrNanWindowsAreRefusedWithTheReason) {
+  VehicleSession s("car", defaults());
+  const ControlOutcome ekf = s.control({ControlCommand::SetWindow, EstimatorKind::EkfTc, 10.0});
+  EXPECT_FALSE(ekf.ok);
+  EXPECT_NE(ekf.reason.find("ekf-tc is a filter"), std::string::npos) << ekf.reason;
+  const ControlOutcome negative = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, -1.0});
+  EXPECT_FALSE(negative.ok);
+  EXPECT_NE(negative.reason.find(">= 0"), std::string::npos) << negative.reason;
+  EXPECT_EQ(negative.window_s, 30.0) << "the reply carries the window still in force";
+  EXPECT_FALSE(s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, std::nan("")}).ok);
+  EXPECT_EQ(s.window(EstimatorKind::FgoTc), 30.0);
+}
+
+TEST(SessionControl, DisableDropsTheEstimatorEnableStartsItAfreshWithItsWindow) {
+  VehicleSession s("car", defaults());
+  ASSERT_TRUE(s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 7.0}).ok);
+  const ControlOutcome off = s.control({ControlCommand::Disable, EstimatorKind::FgoTc, 0});
+  EXPECT_TRUE(off.ok);
+  EXPECT_FALSE(off.enabled);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc), nullptr);
+  const ControlOutcome on = s.control({ControlCommand::Enable, EstimatorKind::FgoTc, 0});
+  EXPECT_TRUE(on.enabled);
+  ASSERT_NE(s.estimator(EstimatorKind::FgoTc), nullptr);
+  EXPECT_FALSE(s.estimator(EstimatorKind::FgoTc)->initialized());
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), 7.0);
+}
+
+TEST(SessionControl, ResetOfTheVehicleLetsTheStreamStartOverAtAnEarlierTime) {
+  VehicleSession s("car", defaults());
+  const auto now = WallClock::now();
+  SequencedImu imu;
+  imu.sample.time = 5'000'000'000;
+  ASSERT_FALSE(s.addImu(imu, now));
+  s.step(now, true, true);
+  EXPECT_TRUE(s.addImu(imu, now)) << "the same time again is refused before a reset";
+  EXPECT_TRUE(s.control({ControlCommand::Reset, std::nullopt, 0}).ok);
+  EXPECT_FALSE(s.addImu(imu, now));
+}
+
+}  // namespace
+}  // namespace canyon

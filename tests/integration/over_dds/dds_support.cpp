@@ -1,0 +1,74 @@
+#include "dds_support.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "idl/bounded_string.h"
+
+namespace canyon::test {
+
+dds_domainid_t integrationDomain() {
+  if (const char* env = std::getenv("CANYON_INTEGRATION_DOMAIN"); env && *env)
+    return static_cast<dds_domainid_t>(std::stoul(env));
+  return 43;
+}
+
+std::string uniquePartition() {
+  static std::atomic<int> counter{0};
+  return "canyon_it_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+}
+
+QosOptions qosFor(const std::string& partition) {
+  QosOptions q;
+  q.partition = partition;
+  return q;
+}
+
+VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling) {
+  using L = StateLayout;
+  VecX x = VecX::Zero(L::dimension(coupling));
+  for (int i = 0; i < 3; ++i) {
+    x(L::kPosition + i) = e.position[i];
+    x(L::kVelocity + i) = e.velocity[i];
+    x(L::kAccelBias + i) = e.accel_bias[i];
+  }
+  if (coupling == Coupling::Tight) {
+    for (int s = 0; s < kNumSystems; ++s) x(L::kClock + s) = e.clock_bias_m[s];
+    x(L::kClockDrift) = e.clock_drift_mps;
+  }
+  return x;
+}
+
+ControlClient::ControlClient(const Participant& participant, const QosOptions& qos)
+    : writer_(participant, qos), reader_(participant, qos) {}
+
+bool ControlClient::waitForServer(std::chrono::milliseconds timeout) {
+  return writer_.waitForMatch(timeout) && reader_.waitForMatch(timeout);
+}
+
+std::optional<canyon_v1_ControlReply> ControlClient::request(const std::string& vehicle, std::uint8_t estimator,
+                                                             std::uint8_t command, double window_s, bool batch,
+                                                             std::chrono::milliseconds timeout) {
+  OwnedSample<canyon_v1_ControlRequest> req;
+  copyBounded(req->vehicle_id, vehicle);
+  copyBounded(req->client_id, "integration-test");
+  const std::uint64_t id = next_id_++;
+  req->request_id = id;
+  req->seq = id;
+  req->estimator = estimator;
+  req->command = command;
+  req->window_s = window_s;
+  req->batch = batch;
+  writer_.write(req);
+  const auto replies = collect<canyon_v1_ControlReply>(
+      reader_, [](const auto& got) { return !got.empty(); }, timeout,
+      [&](const canyon_v1_ControlReply& r) {
+        return r.request_id == id && boundedView(r.client_id) == "integration-test";
+      });
+  if (replies.empty()) return std::nullopt;
+  return replies.front();
+}
+
+}  // namespace canyon::test

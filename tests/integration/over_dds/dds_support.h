@@ -1,0 +1,55 @@
+#pragma once
+// What the over-DDS tests share: the domain (test-specific, $CANYON_INTEGRATION_DOMAIN or 43), a
+// DDS partition per test (so parallel test processes and their servers never see each other),
+// collecting output samples with a deadline, rebuilding estimator states from Estimate samples,
+// and a control client.
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "idl/dds.h"
+#include "solver/estimation/estimator.h"
+
+namespace canyon::test {
+
+dds_domainid_t integrationDomain();
+std::string uniquePartition();
+QosOptions qosFor(const std::string& partition);
+
+// Takes samples (pointer-free wire types only: they are copied out of the batch) that pass `keep`
+// until `done(collected)` is true or `timeout` passes.
+template <class T>
+std::vector<T> collect(Reader<T>& reader, const std::function<bool(const std::vector<T>&)>& done,
+                       std::chrono::milliseconds timeout, const std::function<bool(const T&)>& keep = {}) {
+  std::vector<T> out;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done(out) && std::chrono::steady_clock::now() < deadline) {
+    const SampleBatch<T> batch = reader.take(512, std::chrono::milliseconds(50));
+    for (const T& s : batch)
+      if (!keep || keep(s)) out.push_back(s);
+  }
+  return out;
+}
+
+// The estimator state carried by an Estimate (the layout of solver/estimation/state_layout.h).
+VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling);
+
+// Sends control requests and waits for their replies (matched by client id and request id).
+class ControlClient {
+ public:
+  ControlClient(const Participant& participant, const QosOptions& qos);
+  bool waitForServer(std::chrono::milliseconds timeout);
+  // nullopt when no reply came within the timeout.
+  std::optional<canyon_v1_ControlReply> request(const std::string& vehicle, std::uint8_t estimator,
+                                                std::uint8_t command, double window_s = 0, bool batch = false,
+                                                std::chrono::milliseconds timeout = std::chrono::seconds(10));
+
+ private:
+  Writer<canyon_v1_ControlRequest> writer_;
+  Reader<canyon_v1_ControlReply> reader_;
+  std::uint64_t next_id_ = 1;
+};
+
+}  // namespace canyon::test

@@ -1,0 +1,163 @@
+// The server over DDS against the offline runner on the same simulated log: every estimator's
+// estimate at every epoch is bit for bit the offline runner's (the server makes the same estimator
+// calls in the same order, and the wire carries doubles unchanged), and so is every state that
+// leaves the window. A window change sent mid-stream is acknowledged with the window in force and
+// the following epochs equal the offline result with the same change at the same epoch.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+
+#include "idl/bounded_string.h"
+#include "idl/codes.h"
+#include "server/estimator_codes.h"
+#include "server_fixture.h"
+#include "solver/evaluation/offline_run.h"
+#include "support/simulated_drive.h"
+
+namespace canyon::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool sameBits(const VecX& a, const VecX& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+std::size_t totalRealtime(const OfflineRun& run) {
+  std::size_t n = 0;
+  for (const EstimatorRun& r : run.runs) n += r.realtime.size();
+  return n;
+}
+
+// Estimates per estimator, in the order they were published.
+std::map<EstimatorKind, std::vector<canyon_v1_Estimate>> byEstimator(std::vector<canyon_v1_Estimate> all) {
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.seq < b.seq; });
+  std::map<EstimatorKind, std::vector<canyon_v1_Estimate>> out;
+  for (const canyon_v1_Estimate& e : all) out[*estimatorKindFromWire(e.estimator)].push_back(e);
+  return out;
+}
+
+void expectSameAsOffline(const std::vector<canyon_v1_Estimate>& got, const EstimatorRun& run) {
+  SCOPED_TRACE(std::string(estimatorName(run.kind)));
+  ASSERT_EQ(got.size(), run.realtime.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].time_ns, run.realtime[i].time) << "epoch " << i;
+    ASSERT_TRUE(sameBits(stateOf(got[i], couplingOf(run.kind)), run.realtime[i].state)) << "epoch " << i;
+    for (int k = 0; k < 9; ++k)
+      ASSERT_EQ(got[i].position_covariance[k], run.realtime[i].position_covariance(k / 3, k % 3)) << "epoch " << i;
+  }
+}
+
+class ServerEqualsOffline : public ServerTest {};
+
+TEST_F(ServerEqualsOffline, EveryEstimatorAndEpochIsBitForBitTheOfflineRunners) {
+  const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
+  EstimatorOptions options;
+  options.smoother.window_s = 30;
+  const OfflineRun offline = runOffline(records, options, OfflineRunOptions{});
+
+  startServer({"--window", "30"});
+  Reader<canyon_v1_Estimate> estimates(participant(), qos());
+  Reader<canyon_v1_FinalState> finals(participant(), qos());
+  ASSERT_TRUE(estimates.waitForMatch(20s) && finals.waitForMatch(20s));
+  LogStreamer streamer(participant(), qos(), streamOptions("car-offline"));
+  ASSERT_TRUE(streamer.waitForServer());
+  const StreamReport report = streamer.stream(records);
+  ASSERT_TRUE(report.all_acknowledged) << report.error;
+  EXPECT_EQ(report.unused, 0u);
+
+  const auto all = collect<canyon_v1_Estimate>(
+      estimates, [&](const auto& got) { return got.size() >= totalRealtime(offline); }, 30s);
+  const auto per = byEstimator(all);
+  for (const EstimatorRun& run : offline.runs) {
+    ASSERT_TRUE(per.count(run.kind)) << estimatorName(run.kind);
+    expectSameAsOffline(per.at(run.kind), run);
+  }
+  // States that left the 30 s window: their final values are the offline runner's.
+  const auto departed = collect<canyon_v1_FinalState>(
+      finals, [](const auto& got) { return got.size() >= 2 * 90; }, 10s);
+  std::map<std::uint8_t, std::vector<canyon_v1_FinalState>> final_by;
+  for (const auto& f : departed) final_by[f.estimator].push_back(f);
+  for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc}) {
+    const EstimatorRun& run = *offline.find(kind);
+    auto& got = final_by[wireEstimatorCode(kind)];
+    std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.seq < b.seq; });
+    ASSERT_GE(got.size(), 90u) << estimatorName(kind);
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i].time_ns, run.smoothed[i].time);
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(got[i].state.position[k], run.smoothed[i].state(k)) << i;
+    }
+  }
+  stopServer();
+}
+
+TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOfflineChangeAtThatEpoch) {
+  const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
+  constexpr std::size_t kChangeAt = 60;  // before the 61st GNSS epoch
+  // Epochs each kind of estimator was offered before the change (the offline runner counts per
+  // estimator).
+  GpsNanos change_time = 0;
+  int pseudorange_before = 0, fixes_before = 0;
+  {
+    std::size_t epochs = 0;
+    std::optional<GpsNanos> current;
+    for (const LogRecord& r : records) {
+      const RecordKind k = recordKind(r);
+      if (k != RecordKind::Gnss && k != RecordKind::Fix) continue;
+      if (!current || recordTime(r) != *current) {
+        current = recordTime(r);
+        if (epochs++ == kChangeAt) change_time = *current;
+      }
+      if (epochs <= kChangeAt) (k == RecordKind::Gnss ? pseudorange_before : fixes_before)++;
+    }
+  }
+  EstimatorOptions options;
+  options.smoother.window_s = 30;
+
+  startServer({"--window", "30"});
+  Reader<canyon_v1_Estimate> estimates(participant(), qos());
+  ASSERT_TRUE(estimates.waitForMatch(20s));
+  ControlClient control(participant(), qos());
+  ASSERT_TRUE(control.waitForServer(20s));
+  LogStreamer streamer(participant(), qos(), streamOptions("car-window"));
+  ASSERT_TRUE(streamer.waitForServer());
+  std::optional<canyon_v1_ControlReply> reply;
+  const StreamReport report = streamer.stream(records, {}, [&](std::size_t epoch) {
+    if (epoch != kChangeAt) return;
+    // Everything before the change has been processed; the change applies before the next epoch.
+    ASSERT_TRUE(streamer.waitForAllAcks(30s));
+    reply = control.request("car-window", canyon_v1_ESTIMATOR_ALL, wire::code(wire::Command::SetWindow), 10.0);
+  });
+  ASSERT_TRUE(report.all_acknowledged) << report.error;
+  ASSERT_TRUE(reply) << "no reply to set_window";
+  EXPECT_TRUE(reply->ok) << boundedView(reply->reason);
+  EXPECT_EQ(reply->window_s, 10.0);
+  EXPECT_FALSE(reply->batch);
+  EXPECT_LT(reply->time_ns, change_time) << "the reply names the newest epoch processed before the change";
+
+  OfflineRunOptions tc;
+  tc.estimators = {EstimatorKind::EkfTc, EstimatorKind::FgoTc};
+  tc.window_changes = {{pseudorange_before, 10.0}};
+  OfflineRunOptions lc;
+  lc.estimators = {EstimatorKind::EkfLc, EstimatorKind::FgoLc};
+  lc.window_changes = {{fixes_before, 10.0}};
+  const OfflineRun offline_tc = runOffline(records, options, tc);
+  const OfflineRun offline_lc = runOffline(records, options, lc);
+  const std::size_t expected = totalRealtime(offline_tc) + totalRealtime(offline_lc);
+  const auto per = byEstimator(
+      collect<canyon_v1_Estimate>(estimates, [&](const auto& got) { return got.size() >= expected; }, 30s));
+  for (const OfflineRun* offline : {&offline_tc, &offline_lc})
+    for (const EstimatorRun& run : offline->runs) {
+      ASSERT_TRUE(per.count(run.kind));
+      expectSameAsOffline(per.at(run.kind), run);
+      if (isFactorGraph(run.kind)) {
+        EXPECT_EQ(per.at(run.kind).back().window_s, 10.0) << "estimates carry the window in force";
+        EXPECT_EQ(per.at(run.kind).front().window_s, 30.0);
+      }
+    }
+  stopServer();
+}
+
+}  // namespace
+}  // namespace canyon::test

@@ -59,9 +59,10 @@ struct SmootherOptions {
   bool relinearize_every_iteration = true;
 
   // Incremental backend only.
-  double relinearize_threshold = 0.1;  // a state is relinearised when max |x - x_lin| exceeds this (iSAM2's)
-  int refactor_every = 100;            // epochs between full refactorisations (fresh ordering)
-  double wildfire_threshold = 1e-6;    // back-substitution stops where the solution changes by less
+  // (docs/performance.md explains the defaults.)
+  double relinearize_threshold = 1.0;  // a state is relinearised when max |x - x_lin| exceeds this (as iSAM2)
+  int refactor_every = 500;            // updates between full refactorisations (fresh ordering, memory reclaimed)
+  double wildfire_threshold = 1e-6;    // back-substitution stops where the solution moves by less (0: full)
   double reweight_tolerance = 1e-4;    // relative change of a robust weight that re-enters its factor
 };
 

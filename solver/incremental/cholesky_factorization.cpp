@@ -15,6 +15,10 @@ namespace {
 long* longs(void* p) { return static_cast<long*>(p); }
 double* doubles(void* p) { return static_cast<double*>(p); }
 
+// Entries reserved per free position when the factor is built: a state's column grows to about
+// twice its width (its own block and the next state's) and moves once as its successor arrives.
+constexpr size_t kRoomPerFreePosition = 80;
+
 // Block order of a factor's keys by position, so that each column of the update matrix is sorted.
 std::vector<size_t> blocksByPosition(const LinearizedRows& rows) {
   std::vector<size_t> order(rows.positions.size());
@@ -107,6 +111,9 @@ FactorizationStatus CholeskyFactorization::rebuild(long size, const std::vector<
     status.rank_deficiency = static_cast<int>(size - static_cast<long>(factor_->minor));
     status.error = "the window's information matrix is not positive definite";
   }
+  // Room at the end of the factor for the columns of the states still to come (a column that
+  // outgrows its space moves there), so that updates do not have to regrow and repack it.
+  cholmod_l_reallocate_factor(factor_->nzmax + kRoomPerFreePosition * static_cast<size_t>(free), factor_, c);
   forward_ = cholmod_l_solve(CHOLMOD_L, factor_, b, c);
   cholmod_l_free_dense(&b, c);
   delta_b_ = cholmod_l_zeros(size, 1, CHOLMOD_REAL, c);
@@ -167,9 +174,31 @@ void CholeskyFactorization::add(const std::vector<const LinearizedRows*>& rows) 
 
 bool CholeskyFactorization::remove(const std::vector<const LinearizedRows*>& rows) {
   if (!updown(false, rows)) return false;
-  long low = size_;
-  for (const LinearizedRows* r : rows) low = std::min(low, lowestPosition(*r, size_));
-  return pivotsPositive(low, size_);
+  // A downdate changes D only along the paths of its rows: check the pivots there.
+  walk_.clear();
+  for (const LinearizedRows* r : rows)
+    for (size_t k = 0; k < r->positions.size(); ++k)
+      for (long c = 0; c < r->lin.jacobians[k].cols(); ++c)
+        if ((r->lin.jacobians[k].col(c).array() != 0.0).any()) queue(r->positions[k] + c);
+  return pathPivotsPositive();
+}
+
+bool CholeskyFactorization::pathPivotsPositive() {
+  // Visits the union of the elimination-tree paths from the queued positions (each once).
+  const long* lp = longs(factor_->p);
+  const long* li = longs(factor_->i);
+  const long* lnz = longs(factor_->nz);
+  const double* lx = doubles(factor_->x);
+  bool ok = true;
+  for (size_t next = 0; next < walk_.size(); ++next) {
+    const long j = walk_[next];
+    const double d = lx[lp[j]];
+    ok &= d > 0.0 && std::isfinite(d);
+    if (lnz[j] > 1) queue(li[lp[j] + 1]);
+  }
+  for (long j : walk_) queued_[j] = 0;
+  walk_.clear();
+  return ok;
 }
 
 void CholeskyFactorization::queue(long p) {

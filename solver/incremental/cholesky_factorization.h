@@ -38,6 +38,7 @@ class CholeskyFactorization final : public LinearFactorization {
   void forwardUpdate();
   void queue(long p);
   bool pivotsPositive(long begin, long end) const;
+  bool pathPivotsPositive();  // D > 0 along the paths from the positions in walk_ (which it empties)
   void release();
 
   mutable CholmodSession session_;

@@ -1,5 +1,6 @@
 #include "solver/incremental/incremental_smoother.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -7,9 +8,6 @@
 #include <set>
 #include <stdexcept>
 #include <string>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 #include "solver/incremental/cholesky_factorization.h"
 #include "solver/incremental/elimination_order.h"
@@ -242,25 +240,17 @@ int IncrementalSmoother::expectedDepartures(const std::vector<StateKey>& layout)
 SmootherSummary IncrementalSmoother::update() {
   SmootherSummary summary;
   if (states_.empty()) return summary;
-  auto T = [] { return std::chrono::steady_clock::now(); };
-  auto t0 = T();
   restoreFitting(summary);
   long fresh_dims = 0;
   for (const auto& [k, s] : states_)
     if (s.fresh) fresh_dims += s.dim();
-  int rb = refactorizations_;
   if (!linear_ || rebuild_requested_ || updates_since_rebuild_ >= options_.refactor_every ||
       active_end_ + fresh_dims > size_)
     rebuild(summary);
-  auto t1 = T();
   placeFreshStates(summary);
-  auto t2 = T();
   marginalizeOutside(summary);
   dropExpiredHistory();
-  auto t3 = T();
   optimize(summary);
-  auto t4 = T();
-  if (getenv("INC_TIME")) fprintf(stderr, "time: rebuild %.3f place %.3f marg %.3f opt %.3f ms  rebuilds %d relin %d it %d\n", std::chrono::duration<double>(t1-t0).count()*1e3, std::chrono::duration<double>(t2-t1).count()*1e3, std::chrono::duration<double>(t3-t2).count()*1e3, std::chrono::duration<double>(t4-t3).count()*1e3, refactorizations_ - rb, summary.relinearized, summary.iterations);
   added_this_update_.clear();
   ++updates_since_rebuild_;
   return summary;
@@ -320,7 +310,10 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
     position += s.dim();
   }
   active_end_ = position;
-  size_ = active_end_ + fresh_dims + static_cast<long>(options_.refactor_every) * newest_dim;
+  // Room for the next refactor_every states, or for as many as the window holds (a growing window
+  // then refactorises at doubling sizes: linear total cost).
+  const long reserve_states = std::max<long>(options_.refactor_every, static_cast<long>(layout.size()));
+  size_ = active_end_ + fresh_dims + reserve_states * newest_dim;
   owner_.assign(size_, nullptr);
   reach_.resize(size_);
   for (long p = 0; p < size_; ++p) reach_[p] = p;
@@ -400,6 +393,13 @@ void IncrementalSmoother::placeFreshStates(SmootherSummary& summary) {
 
 void IncrementalSmoother::regularizeFresh(const std::vector<StateKey>& fresh, long begin, SmootherSummary& summary) {
   const MatX info = linear_->trailingInformation(begin, active_end_);
+  {
+    // Usual case, decided cheaply: every pivot of the information well above the floor.
+    const Eigen::LDLT<MatX> ldlt(info);
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+        ldlt.vectorD().minCoeff() > 1e3 * kUndeterminedInformation)
+      return;
+  }
   const Eigen::SelfAdjointEigenSolver<MatX> eig(info);
   const VecX& values = eig.eigenvalues();
   const double tol = std::max(kUndeterminedInformation, 1e-13 * std::max(0.0, values.maxCoeff()));
@@ -559,7 +559,6 @@ bool IncrementalSmoother::stepLowersCost(const std::vector<FactorId>& ids,
     scale += cost_before;
   }
   // A mismatch at the level of rounding (near convergence) is not a failed step.
-  if (getenv("INC_DEBUG")) fprintf(stderr, "check: factors %zu mismatch %.3e bound %.3e scale %.3e -> %d\n", ids.size(), mismatch, bound, scale, mismatch <= bound + 1e-9 * scale + 1e-12);
   return mismatch <= bound + 1e-9 * scale + 1e-12;
 }
 
@@ -616,12 +615,8 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
   double lambda = options_.initial_lambda;
   std::vector<StateRecord*> changed;
   std::vector<VecX> before;
-  auto T = [] { return std::chrono::steady_clock::now(); };
-  auto ms = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count() * 1e3; };
   for (int it = 0; it < options_.max_iterations; ++it) {
-    auto q0 = T();
     const long low = linear_->solve(active_end_, reach_, options_.wildfire_threshold);
-    auto q1 = T();
     summary.iterations = it + 1;
     refreshValues(low, changed, before);
     bool finite = true;
@@ -634,11 +629,8 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     }
     std::vector<StateRecord*> relin;
     for (StateRecord* s : changed)
-      if (maxAbs(s->value - s->lin) > options_.relinearize_threshold) { relin.push_back(s);
-        if (getenv("INC_DEBUG")) { Eigen::Index i; (s->value - s->lin).cwiseAbs().maxCoeff(&i); fprintf(stderr, "relin it %d pos %ld comp %ld delta %.3e low %ld end %ld\n", it, s->position, (long)i, (s->value - s->lin)(i), low, active_end_); } }
-    auto q2 = T();
+      if (maxAbs(s->value - s->lin) > options_.relinearize_threshold) relin.push_back(s);
     if (!relin.empty() && options_.levenberg_marquardt && !acceptOrDamp(relin, changed, before, lambda, summary)) break;
-    auto q3 = T();
 
     // Factors to relinearise (on a relinearised state) or to reweight (robust, weight moved).
     std::set<FactorId> relin_ids;
@@ -662,11 +654,8 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
             replacements.emplace_back(id, linearize(r));
         }
     }
-    auto q4 = T();
     if (replacements.empty()) { summary.converged = true; break; }
     replaceRows(replacements, summary);
-    auto q5 = T();
-    if (getenv("INC_TIME")) fprintf(stderr, "  it %d solve %.3f (low %ld end %ld) refresh %.3f lm %.3f lin %.3f replace %.3f  changed %zu relin %zu repl %zu\n", it, ms(q0,q1), low, active_end_, ms(q1,q2), ms(q2,q3), ms(q3,q4), ms(q4,q5), changed.size(), relin.size(), replacements.size());
   }
   summary.final_cost = costOf(added_this_update_);
 }

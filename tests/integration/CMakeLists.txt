@@ -31,3 +31,12 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGE
   add_dependencies(canyon_integration_tests canyon-server canyon-replay)
   gtest_discover_tests(canyon_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+# canyon-bench-server: the server's latency and throughput benchmark (docs/performance.md, "## Server").
+if(CANYON_BUILD_BENCHMARKS AND TARGET canyon-server AND TARGET canyon_sim AND TARGET canyon_client_common)
+  add_executable(canyon-bench-server bench/bench_server_main.cpp over_dds/server_process.cpp)
+  target_include_directories(canyon-bench-server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(canyon-bench-server PRIVATE canyon_client_common canyon_server_core canyon_sim CLI11::CLI11)
+  target_compile_definitions(canyon-bench-server PRIVATE CANYON_SERVER_EXE="$<TARGET_FILE:canyon-server>")
+  add_dependencies(canyon-bench-server canyon-server)
+endif()

@@ -1,0 +1,288 @@
+// canyon-bench-server: measures canyon-server over DDS on loopback (the bundled loopback-only
+// config; its own domain and partition), starting and stopping the server process itself:
+//   1. end-to-end latency from writing a GNSS pseudorange epoch to receiving its fgo-tc estimate
+//      (p50/p99), at window 30 s and batch, one epoch in flight (the IMU after each epoch is
+//      written at once, so the number is transport + alignment + all four estimators' update);
+//   2. the highest IMU rate one vehicle can stream in real time with zero loss (received and lost
+//      counted by the server from seq numbers, read from its Status) while staying on schedule;
+//   3. the highest replay speed (100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators) the
+//      server keeps up with, with zero loss.
+// Every stage is bounded in samples and time. Prints Markdown for docs/performance.md.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <thread>
+
+#include "clients/common/log_streamer.h"
+#include "clients/sim/scenario_yaml.h"
+#include "clients/sim/simulator.h"
+#include "idl/bounded_string.h"
+#include "idl/conversions.h"
+#include "idl/dds.h"
+#include "over_dds/server_process.h"
+#include "server/estimator_codes.h"
+
+namespace canyon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+struct Bench {
+  int domain = 44;
+  std::string partition;
+  QosOptions qos() const {
+    QosOptions q;
+    q.partition = partition;
+    return q;
+  }
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t rank = static_cast<std::size_t>(std::ceil(p / 100.0 * v.size()));
+  return v[std::max<std::size_t>(rank, 1) - 1];
+}
+
+std::string freshPartition(const char* tag) {
+  static int n = 0;
+  return fmt::format("canyon_bench_{}_{}_{}", tag, ::getpid(), n++);
+}
+
+std::vector<std::string> serverFlags(const Bench& b, std::vector<std::string> flags) {
+  flags.insert(flags.end(), {"--domain", std::to_string(b.domain), "--log-level", "warn"});
+  return flags;
+}
+
+// The server's newest Status for `vehicle`, waiting until `done` holds or the timeout passes.
+struct StatusCounts {
+  bool seen = false;
+  std::uint64_t imu_received = 0, lost = 0, rejected = 0;
+  double fgo_tc_p50_us = 0, fgo_tc_p99_us = 0;
+};
+
+StatusCounts waitForStatus(Reader<canyon_v1_Status>& reader, const std::string& vehicle,
+                           const std::function<bool(const StatusCounts&)>& done, std::chrono::seconds timeout) {
+  StatusCounts last;
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline && !(last.seen && done(last))) {
+    const SampleBatch<canyon_v1_Status> batch = reader.take(64, 100ms);
+    for (const canyon_v1_Status& s : batch) {
+      if (boundedView(s.vehicle_id) != vehicle) continue;
+      last.seen = true;
+      last.imu_received = s.imu.received;
+      last.lost = s.imu.lost + s.pseudorange_epoch.lost + s.position_fix.lost;
+      last.rejected = s.imu.rejected + s.pseudorange_epoch.rejected + s.position_fix.rejected;
+      for (std::uint32_t i = 0; i < s.estimators._length; ++i)
+        if (s.estimators._buffer[i].estimator == wireEstimatorCode(EstimatorKind::FgoTc)) {
+          last.fgo_tc_p50_us = s.estimators._buffer[i].latency_p50_us;
+          last.fgo_tc_p99_us = s.estimators._buffer[i].latency_p99_us;
+        }
+    }
+  }
+  return last;
+}
+
+struct LatencyResult {
+  std::vector<double> ms;
+  StatusCounts status;
+  double wall_s = 0;
+};
+
+LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, const std::string& window) {
+  b.partition = freshPartition("latency");
+  test::ServerProcess server(serverFlags(b, {"--window", window}), b.partition);
+  Participant participant(b.domain);
+  Writer<canyon_v1_ImuSample> imu(participant, b.qos());
+  Writer<canyon_v1_PseudorangeEpoch> epochs(participant, b.qos());
+  Writer<canyon_v1_PositionFix> fixes(participant, b.qos());
+  Reader<canyon_v1_Estimate> estimates(participant, b.qos());
+  Reader<canyon_v1_EpochAck> acks(participant, b.qos());
+  Reader<canyon_v1_Status> status(participant, b.qos());
+  if (!(imu.waitForMatch(20s) && epochs.waitForMatch(20s) && fixes.waitForMatch(20s) && estimates.waitForMatch(20s) &&
+        acks.waitForMatch(20s)))
+    throw std::runtime_error("the server did not appear within 20 s");
+  const std::string vehicle = "bench-latency";
+  const std::uint8_t fgo_tc = wireEstimatorCode(EstimatorKind::FgoTc);
+  std::map<GpsNanos, Clock::time_point> written;
+  LatencyResult result;
+  std::uint64_t imu_seq = 0, epoch_seq = 0, fix_seq = 0;
+  std::optional<std::uint64_t> waiting_for;  // seq of the pseudorange epoch not yet acknowledged
+  auto poll = [&](std::chrono::nanoseconds wait) {
+    const SampleBatch<canyon_v1_Estimate> got = estimates.take(64, wait);
+    const Clock::time_point now = Clock::now();
+    for (const canyon_v1_Estimate& e : got) {
+      if (e.estimator != fgo_tc) continue;
+      if (const auto it = written.find(e.time_ns); it != written.end()) {
+        result.ms.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
+        written.erase(it);
+      }
+    }
+    for (const canyon_v1_EpochAck& a : acks.take(64))
+      if (a.source == canyon_v1_SOURCE_PSEUDORANGE_EPOCH && waiting_for && a.epoch_seq == *waiting_for) waiting_for.reset();
+  };
+  const Clock::time_point start = Clock::now();
+  for (const LogRecord& r : records) {
+    if (const auto* s = std::get_if<ImuSample>(&r)) {
+      imu.write(toWire(*s, vehicle, imu_seq++));
+      poll(0ns);
+    } else if (const auto* e = std::get_if<PseudorangeEpoch>(&r)) {
+      const auto deadline = Clock::now() + 30s;
+      while (waiting_for && Clock::now() < deadline) poll(10ms);  // one epoch in flight
+      written[e->time] = Clock::now();
+      waiting_for = epoch_seq;
+      epochs.write(toWire(*e, vehicle, epoch_seq++));
+    } else if (const auto* f = std::get_if<PositionFix>(&r)) {
+      fixes.write(toWire(*f, vehicle, fix_seq++));
+    }
+  }
+  const auto deadline = Clock::now() + 30s;
+  while ((waiting_for || !written.empty()) && Clock::now() < deadline) poll(10ms);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  result.status = waitForStatus(status, vehicle, [](const StatusCounts&) { return true; }, 5s);
+  imu.waitForAcks(10s);
+  server.stop();
+  return result;
+}
+
+struct RateResult {
+  double rate = 0;          // samples/s (IMU) or x real time (replay)
+  std::uint64_t sent = 0, received = 0, lost = 0;
+  double data_s = 0, wall_s = 0;
+  bool on_schedule = false;
+  bool ok() const { return sent == received && lost == 0 && on_schedule; }
+};
+
+RateResult streamAndCount(Bench b, const std::vector<LogRecord>& records, double rate_multiple,
+                          const std::vector<std::string>& flags, const std::string& vehicle) {
+  b.partition = freshPartition("rate");
+  test::ServerProcess server(serverFlags(b, flags), b.partition);
+  Participant participant(b.domain);
+  Reader<canyon_v1_Status> status(participant, b.qos());
+  StreamOptions o;
+  o.vehicle_id = vehicle;
+  o.pacing = Pacing::RealTimeMultiple;
+  o.rate = rate_multiple;
+  o.match_timeout = 20s;
+  o.ack_timeout = 30s;
+  LogStreamer streamer(participant, b.qos(), o);
+  if (!streamer.waitForServer() || !status.waitForMatch(20s)) throw std::runtime_error("no server within 20 s");
+  const StreamReport report = streamer.stream(records);
+  RateResult r;
+  r.sent = report.imu_sent;
+  r.data_s = report.data_seconds;
+  r.wall_s = report.wall_seconds;
+  // On schedule: the stream (and, for GNSS, every acknowledgement) finished within 10 % (+0.2 s)
+  // of the time the data spans at this speed.
+  const double due = report.data_seconds / rate_multiple;
+  r.on_schedule = report.error.empty() && report.wall_seconds <= 1.1 * due + 0.2;
+  const StatusCounts c =
+      waitForStatus(status, vehicle, [&](const StatusCounts& s) { return s.imu_received >= r.sent; }, 10s);
+  r.received = c.imu_received;
+  r.lost = c.lost;
+  server.stop();
+  return r;
+}
+
+// Stationary IMU samples at `rate` Hz for `seconds` (with attitude), no GNSS: the ingest path only.
+std::vector<LogRecord> syntheticImu(double rate, double seconds) {
+  std::vector<LogRecord> out;
+  const auto n = static_cast<std::size_t>(rate * seconds);
+  const GpsNanos start = 1'330'840'800LL * kNanosPerSecond;
+  for (std::size_t i = 0; i < n; ++i) {
+    ImuSample s;
+    s.time = start + static_cast<GpsNanos>(std::llround(static_cast<double>(i) * 1e9 / rate));
+    s.specific_force = Vec3(0.01, -0.02, 9.79);
+    s.angular_rate = Vec3(0, 0, 7.29e-5);
+    s.orientation = Eigen::Quaterniond::Identity();
+    out.emplace_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+}  // namespace canyon
+
+int main(int argc, char** argv) {
+  using namespace canyon;
+  CLI::App app{"canyon-bench-server: latency and throughput of canyon-server over DDS on loopback; prints Markdown "
+               "for docs/performance.md. Starts and stops its own canyon-server processes."};
+  Bench bench;
+  double duration = 300, imu_seconds = 5;
+  std::vector<double> imu_rates{1000, 2000, 5000, 10000, 20000, 50000, 100000};
+  std::vector<double> replay_speeds{25, 50, 100, 200, 400};
+  app.add_option("--domain", bench.domain, "DDS domain id (default 44)")->check(CLI::Range(0, 232));
+  app.add_option("--duration", duration, "simulated drive for the latency and replay stages, s (default 300)");
+  app.add_option("--imu-seconds", imu_seconds, "seconds streamed at each IMU rate (default 5)");
+  app.add_option("--imu-rates", imu_rates, "IMU rates to try, samples/s, increasing")->delimiter(',');
+  app.add_option("--replay-speeds", replay_speeds, "replay speeds to try, x real time, increasing")->delimiter(',');
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    ::setenv("CYCLONEDDS_URI", ("file://" + bundledDdsConfigPath()).c_str(), 1);  // loopback only, always
+    std::cerr << ensureDdsConfig() << "\n";
+    ScenarioOptions scenario = loadScenario(std::string(CANYON_SCENARIO_DIR) + "/urban_canyon.yaml");
+    scenario.drive.duration_s = duration;
+    const SimulatedLog log = simulate(scenario);
+    std::vector<LogRecord> records;
+    for (const LogRecord& r : log.records)
+      if (recordKind(r) != RecordKind::Truth) records.push_back(r);
+
+    std::cout << fmt::format("### End-to-end latency, GNSS epoch written -> fgo-tc estimate received\n\n"
+                             "Simulated urban drive, {:.0f} s ({} epochs), all four estimators, reference smoother "
+                             "(Levenberg-Marquardt), one epoch in flight.\n\n",
+                             duration, log.stats.gnss_epochs);
+    std::cout << "| window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) |\n"
+                 "|---|---|---|---|---|---|\n";
+    for (const std::string window : {"30", "batch"}) {
+      const LatencyResult r = measureLatency(bench, records, window);
+      std::cout << fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n",
+                               window == "batch" ? "batch" : window + " s", r.ms.size(), percentile(r.ms, 50),
+                               percentile(r.ms, 99), percentile(r.ms, 100), r.status.fgo_tc_p50_us / 1000,
+                               r.status.fgo_tc_p99_us / 1000)
+                << std::flush;
+    }
+
+    std::cout << fmt::format("\n### Highest sustained IMU rate, one vehicle, real time, zero loss\n\n"
+                             "Stationary IMU samples only, {:.0f} s per rate; counted by the server from seq numbers "
+                             "(Status). On schedule: finished within 10 % + 0.2 s of real time.\n\n"
+                             "| IMU rate (samples/s) | sent | received | lost | wall (s) | on schedule |\n"
+                             "|---|---|---|---|---|---|\n",
+                             imu_seconds);
+    double best_imu = 0;
+    for (double rate : imu_rates) {
+      const RateResult r = streamAndCount(bench, syntheticImu(rate, imu_seconds), 1.0, {}, "bench-imu");
+      std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {} |\n", rate, r.sent, r.received, r.lost, r.wall_s,
+                               r.on_schedule ? "yes" : "no")
+                << std::flush;
+      if (!r.ok()) break;
+      best_imu = rate;
+    }
+    std::cout << fmt::format("\nHighest rate with zero loss on schedule: **{:.0f} samples/s**.\n", best_imu);
+
+    std::cout << fmt::format("\n### Replay speed, 100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators\n\n"
+                             "| speed (x real time) | IMU sent | received | lost | wall (s) | on schedule |\n"
+                             "|---|---|---|---|---|---|\n");
+    double best_speed = 0;
+    for (double speed : replay_speeds) {
+      const RateResult r = streamAndCount(bench, records, speed, {"--window", "30"}, "bench-replay");
+      std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {} |\n", speed, r.sent, r.received, r.lost,
+                               r.wall_s, r.on_schedule ? "yes" : "no")
+                << std::flush;
+      if (!r.ok()) break;
+      best_speed = speed;
+    }
+    std::cout << fmt::format("\nHighest replay speed kept up with, zero loss: **{:.0f}x real time**.\n", best_speed);
+  } catch (const std::exception& e) {
+    std::cerr << "canyon-bench-server: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -24,6 +24,7 @@ namespace {
 constexpr std::size_t kImuBatch = 2048;
 constexpr std::size_t kEpochBatch = 64;
 constexpr std::size_t kControlBatch = 64;
+constexpr std::size_t kRememberedClients = 256;
 // A reader that stays full must not stall the server: acks and replies give up after this.
 constexpr std::chrono::milliseconds kControlWriteBlocking{1000};
 
@@ -298,8 +299,18 @@ void Server::acknowledge(Vehicle& v, GnssSource source, std::uint64_t epoch_seq,
 void Server::takeControl() {
   SampleBatch<canyon_v1_ControlRequest> batch = control_reader_.take(kControlBatch);
   for (const canyon_v1_ControlRequest& req : batch) {
-    ++totals_.control_requests;
     const std::string id(boundedView(req.vehicle_id));
+    const std::string client(boundedView(req.client_id));
+    if (const auto seen = answered_.find(client); seen != answered_.end() && seen->second.request_id == req.request_id &&
+                                                  seen->second.vehicle_id == id) {
+      // A repeat of a request already executed: answer it again, change nothing.
+      OwnedSample<canyon_v1_ControlReply> again;
+      *again = seen->second.reply;
+      seen->second.last_use = ++answered_uses_;
+      writeOrCount(reply_writer_, again);
+      continue;
+    }
+    ++totals_.control_requests;
     OwnedSample<canyon_v1_ControlReply> reply;
     copyTruncated(reply->vehicle_id, id);
     reply->request_id = req.request_id;
@@ -371,6 +382,13 @@ void Server::takeControl() {
     if (!problem.empty()) diagnose(v, topics::kControlRequest, WireHeader{id, req.time_ns, req.seq}, code, problem);
     reply->seq = v ? v->reply_seq++ : unattached_reply_seq_++;
     writeOrCount(reply_writer_, reply);
+    if (answered_.size() >= kRememberedClients && !answered_.count(client)) {
+      const auto oldest = std::min_element(answered_.begin(), answered_.end(), [](const auto& a, const auto& b) {
+        return a.second.last_use < b.second.last_use;
+      });
+      answered_.erase(oldest);
+    }
+    answered_[client] = AnsweredRequest{req.request_id, id, *reply, ++answered_uses_};
   }
 }
 

@@ -97,6 +97,17 @@ class Server {
   std::map<std::string, std::unique_ptr<Vehicle>> vehicles_;
   std::uint64_t unattached_diagnostic_seq_ = 0;  // diagnostics about ids without a session
   std::uint64_t unattached_reply_seq_ = 0;
+  // The last request answered per client id, with its reply: ctl re-sends a request until it is
+  // answered (a server that matched late never saw the first copy), and a repeat is answered
+  // from here without being executed again. Bounded by kRememberedClients.
+  struct AnsweredRequest {
+    std::uint64_t request_id = 0;
+    std::string vehicle_id;
+    canyon_v1_ControlReply reply{};
+    std::uint64_t last_use = 0;
+  };
+  std::map<std::string, AnsweredRequest> answered_;
+  std::uint64_t answered_uses_ = 0;
   ServerTotals totals_;
 };
 

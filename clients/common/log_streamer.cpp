@@ -180,6 +180,7 @@ StreamReport LogStreamer::stream(const std::vector<LogRecord>& records, const Pr
   }
   if (current_epoch && report.error.empty() && !report.interrupted) ++p.epochs_sent;
   report.epochs_sent = p.epochs_sent;
+  report.send_seconds = secondsSince(start);
 
   if (report.error.empty() && !report.interrupted) {
     report.all_acknowledged = waitForAllAcks(options_.ack_timeout);

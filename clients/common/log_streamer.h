@@ -52,7 +52,8 @@ struct StreamReport {
   std::size_t epochs_sent = 0;
   bool all_acknowledged = false;
   bool interrupted = false;
-  double wall_seconds = 0;
+  double wall_seconds = 0;            // the whole stream, the final wait for acknowledgements included
+  double send_seconds = 0;            // until the last record was written
   double data_seconds = 0;
   std::string error;                  // why streaming stopped early (empty when it did not)
 };

@@ -74,18 +74,32 @@ ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command co
     return outcome;
   }
   requests_.write(request);
+  auto resend_at = Clock::now() + options_.resend;
 
   std::set<std::uint8_t> answered;
   std::optional<Clock::time_point> settle_until;
+  const auto until = [](Clock::time_point t) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(t - Clock::now());
+  };
   while (Clock::now() < deadline) {
+    // The server the request is for may have matched after the first copy went out (another
+    // server on the domain satisfied the match): repeat it, same request id, until answered.
+    if (outcome.answers.empty() && Clock::now() >= resend_at) {
+      request->seq = seq_++;
+      requests_.write(request);
+      resend_at = Clock::now() + options_.resend;
+    }
     auto wait = left();
-    if (settle_until) wait = std::min(wait, std::chrono::duration_cast<std::chrono::nanoseconds>(*settle_until - Clock::now()));
-    if (wait.count() <= 0) break;
+    if (settle_until) wait = std::min(wait, until(*settle_until));
+    if (outcome.answers.empty()) wait = std::min(wait, until(resend_at));
+    if (wait.count() <= 0 && settle_until && Clock::now() >= *settle_until) break;
+    if (wait.count() < 0) wait = std::chrono::nanoseconds(0);
     SampleBatch<canyon_v1_ControlReply> batch = replies_.take(64, wait);
     for (const canyon_v1_ControlReply& reply : batch) {
       if (reply.request_id != outcome.request_id || boundedView(reply.client_id) != options_.client_id ||
           boundedView(reply.vehicle_id) != target.vehicle_id)
         continue;  // another client's reply, or an old one
+      if (answered.count(reply.estimator)) continue;  // the answer to a repeated copy
       ControlAnswer answer;
       answer.estimator = estimatorLabel(reply.estimator);
       answer.ok = reply.ok;

@@ -3,7 +3,9 @@
 // replies meant for it (same client_id and request_id; replies to other clients are ignored).
 //
 // Before sending, it waits until a server's request reader has matched (volatile topic: a request
-// sent before the match would be lost) and its own reply reader has matched a reply writer.
+// sent before the match would be lost) and its own reply reader has matched a reply writer. With
+// several servers on a domain, the one matched first may not be the addressed one, so the request
+// is repeated until a reply comes.
 // A request for one estimator ends with its reply. A request for all estimators ends when a reply
 // for ESTIMATOR_ALL arrives, or replies for all four estimators did, or no further reply came
 // within `settle` after the last one (a server that runs only some estimators answers for those).
@@ -27,6 +29,9 @@ struct ControlClientOptions {
   std::chrono::milliseconds timeout{5000};
   // For all-estimator requests: how long to wait for further replies after the last one.
   std::chrono::milliseconds settle{300};
+  // Until the first reply, the request is sent again this often (same request id; the server
+  // answers a repeat from its record of the first, without executing it twice).
+  std::chrono::milliseconds resend{250};
   QosOptions qos;  // partition etc.; must agree with the server's
 };
 

@@ -45,7 +45,7 @@ enum class LinearSolverKind { Cholesky, QR };
 enum class SmootherBackend { Reference, Incremental };
 
 struct SmootherOptions {
-  SmootherBackend backend = SmootherBackend::Reference;
+  SmootherBackend backend = SmootherBackend::Incremental;
   double window_s = std::numeric_limits<double>::infinity();  // states older than newest - window leave
   int max_iterations = 10;           // Gauss-Newton / LM iterations per epoch
   bool levenberg_marquardt = true;   // false: plain Gauss-Newton
@@ -61,8 +61,8 @@ struct SmootherOptions {
   // Incremental backend only.
   // (docs/performance.md explains the defaults.)
   double relinearize_threshold = 1.0;  // a state is relinearised when max |x - x_lin| exceeds this (as iSAM2)
-  int refactor_every = 500;            // updates between full refactorisations (fresh ordering, memory reclaimed)
-  double wildfire_threshold = 1e-6;    // back-substitution stops where the solution moves by less (0: full)
+  int refactor_every = 500;            // updates between full refactorisations while states leave (memory reclaimed)
+  double wildfire_threshold = 1e-5;    // back-substitution stops where the solution moves by less (0: full)
   double reweight_tolerance = 1e-4;    // relative change of a robust weight that re-enters its factor
 };
 

@@ -1,5 +1,7 @@
 #include "solver/incremental/cholesky_factorization.h"
 
+#include <cholmod.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -14,10 +16,6 @@ namespace {
 
 long* longs(void* p) { return static_cast<long*>(p); }
 double* doubles(void* p) { return static_cast<double*>(p); }
-
-// Entries reserved per free position when the factor is built: a state's column grows to about
-// twice its width (its own block and the next state's) and moves once as its successor arrives.
-constexpr size_t kRoomPerFreePosition = 80;
 
 // Block order of a factor's keys by position, so that each column of the update matrix is sorted.
 std::vector<size_t> blocksByPosition(const LinearizedRows& rows) {
@@ -111,9 +109,6 @@ FactorizationStatus CholeskyFactorization::rebuild(long size, const std::vector<
     status.rank_deficiency = static_cast<int>(size - static_cast<long>(factor_->minor));
     status.error = "the window's information matrix is not positive definite";
   }
-  // Room at the end of the factor for the columns of the states still to come (a column that
-  // outgrows its space moves there), so that updates do not have to regrow and repack it.
-  cholmod_l_reallocate_factor(factor_->nzmax + kRoomPerFreePosition * static_cast<size_t>(free), factor_, c);
   forward_ = cholmod_l_solve(CHOLMOD_L, factor_, b, c);
   cholmod_l_free_dense(&b, c);
   delta_b_ = cholmod_l_zeros(size, 1, CHOLMOD_REAL, c);

@@ -42,9 +42,9 @@ class CholeskyFactorization final : public LinearFactorization {
   void release();
 
   mutable CholmodSession session_;
-  cholmod_factor* factor_ = nullptr;
-  cholmod_dense* forward_ = nullptr;  // x with L x = b, b = -J^T r, in positions
-  cholmod_dense* delta_b_ = nullptr;  // cholmod_updown_solve's change of b; all zero between calls
+  cholmod_factor_struct* factor_ = nullptr;
+  cholmod_dense_struct* forward_ = nullptr;  // x with L x = b, b = -J^T r, in positions
+  cholmod_dense_struct* delta_b_ = nullptr;  // cholmod_updown_solve's change of b; all zero between calls
   std::vector<char> placeholder_;     // 1: the position holds the identity placeholder
   std::vector<double> solution_, propagated_;
   std::vector<long> walk_;    // scratch: positions still to visit in a forward update

@@ -2,7 +2,12 @@
 // A CHOLMOD workspace (cholmod_common, 64-bit "cholmod_l_" API, which SPQR also uses) set up for
 // factorisations that will be updated: simplicial LDL' (cholmod_updown needs it), the caller's
 // column order kept as is (natural ordering, no postordering), columns left with room to grow.
-#include <cholmod.h>
+// The CHOLMOD types are only declared here, so that users of the solver need no SuiteSparse headers.
+#include <memory>
+
+struct cholmod_common_struct;
+struct cholmod_factor_struct;
+struct cholmod_dense_struct;
 
 namespace canyon {
 
@@ -13,10 +18,10 @@ class CholmodSession {
   CholmodSession(const CholmodSession&) = delete;
   CholmodSession& operator=(const CholmodSession&) = delete;
 
-  cholmod_common* get() { return &common_; }
+  cholmod_common_struct* get() { return common_.get(); }
 
  private:
-  cholmod_common common_;
+  std::unique_ptr<cholmod_common_struct> common_;
 };
 
 }  // namespace canyon

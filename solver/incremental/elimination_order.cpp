@@ -1,5 +1,7 @@
 #include "solver/incremental/elimination_order.h"
 
+#include <cholmod.h>
+
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>

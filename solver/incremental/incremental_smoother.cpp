@@ -239,14 +239,18 @@ int IncrementalSmoother::expectedDepartures(const std::vector<StateKey>& layout)
 
 SmootherSummary IncrementalSmoother::update() {
   SmootherSummary summary;
+  work_ = UpdateWork{};
   if (states_.empty()) return summary;
   restoreFitting(summary);
   long fresh_dims = 0;
   for (const auto& [k, s] : states_)
     if (s.fresh) fresh_dims += s.dim();
-  if (!linear_ || rebuild_requested_ || updates_since_rebuild_ >= options_.refactor_every ||
-      active_end_ + fresh_dims > size_)
-    rebuild(summary);
+  // Refactorise when asked (restored or inserted states, numerical trouble), when the reserved
+  // positions are used up, and every refactor_every updates while states leave the window (to
+  // reclaim the positions they held). A growing window only runs out of reserve, which is as
+  // large as the window itself: it refactorises at doubling sizes.
+  const bool reclaim = updates_since_rebuild_ >= options_.refactor_every && marginalized_since_rebuild_ > 0;
+  if (!linear_ || rebuild_requested_ || reclaim || active_end_ + fresh_dims > size_) rebuild(summary);
   placeFreshStates(summary);
   marginalizeOutside(summary);
   dropExpiredHistory();
@@ -317,9 +321,11 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
   owner_.assign(size_, nullptr);
   reach_.resize(size_);
   for (long p = 0; p < size_; ++p) reach_[p] = p;
+  live_positions_.clear();
   for (StateKey k : layout) {
     StateRecord& s = states_.at(k);
     std::fill_n(owner_.begin() + s.position, s.dim(), &s);
+    live_positions_.insert(s.position);
   }
   for (StateKey k : layout) refreshReach(states_.at(k));
 
@@ -339,7 +345,9 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
   }
   const FactorizationStatus status = linear_->rebuild(size_, rows);
   ++refactorizations_;
+  work_.refactorized = true;
   updates_since_rebuild_ = 0;
+  marginalized_since_rebuild_ = 0;
   rebuild_requested_ = false;
   if (!status.ok) {
     // Numerically singular (the states were all determined when they entered): hold every state
@@ -367,6 +375,7 @@ void IncrementalSmoother::placeFreshStates(SmootherSummary& summary) {
     if (!s.fresh) continue;
     s.position = active_end_;
     s.fresh = false;
+    live_positions_.insert(s.position);
     active_end_ += s.dim();
     std::fill_n(owner_.begin() + s.position, s.dim(), &s);
     fresh.push_back(k);
@@ -394,11 +403,12 @@ void IncrementalSmoother::placeFreshStates(SmootherSummary& summary) {
 void IncrementalSmoother::regularizeFresh(const std::vector<StateKey>& fresh, long begin, SmootherSummary& summary) {
   const MatX info = linear_->trailingInformation(begin, active_end_);
   {
-    // Usual case, decided cheaply: every pivot of the information well above the floor.
+    // The usual case, decided cheaply: the smallest eigenvalue is at least 1 / trace(info^-1).
     const Eigen::LDLT<MatX> ldlt(info);
-    if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
-        ldlt.vectorD().minCoeff() > 1e3 * kUndeterminedInformation)
-      return;
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0).all()) {
+      const double trace = ldlt.solve(MatX::Identity(info.rows(), info.cols())).trace();
+      if (std::isfinite(trace) && trace > 0 && 1.0 / trace > kUndeterminedInformation) return;
+    }
   }
   const Eigen::SelfAdjointEigenSolver<MatX> eig(info);
   const VecX& values = eig.eigenvalues();
@@ -432,14 +442,8 @@ void IncrementalSmoother::marginalizeOutside(SmootherSummary& summary) {
 
 void IncrementalSmoother::marginalizeOldest(SmootherSummary& summary) {
   auto oldest = states_.begin();
-  {
-    // Dropping its columns is exact only when the state is eliminated before all others.
-    const StateRecord& s = oldest->second;
-    bool first = true;
-    for (auto it = std::next(states_.begin()); it != states_.end() && first; ++it)
-      first = it->second.position >= s.position + s.dim();
-    if (!first) rebuild(summary);
-  }
+  // Dropping its columns is exact only when the state is eliminated before all others.
+  if (live_positions_.empty() || *live_positions_.begin() != oldest->second.position) rebuild(summary);
   const StateKey key = oldest->first;
   StateRecord& s = oldest->second;
   Marginalization m{key, s.time, s.value, {}, nullptr};
@@ -455,6 +459,7 @@ void IncrementalSmoother::marginalizeOldest(SmootherSummary& summary) {
   }
   m.prior = schurMarginal(key, consumed, [&](StateKey k) -> const VecX& { return states_.at(k).lin; });
   linear_->dropLeading(s.position, s.position + s.dim());
+  live_positions_.erase(s.position);
   std::fill_n(owner_.begin() + s.position, s.dim(), nullptr);
   departed_.push_back({key, s.time, s.value});
   for (FactorId id : ids) unregisterFactor(id);
@@ -471,6 +476,7 @@ void IncrementalSmoother::marginalizeOldest(SmootherSummary& summary) {
   for (StateKey k : neighbors) refreshReach(states_.at(k));
   history_.push_back(std::move(m));
   ++summary.marginalized;
+  ++marginalized_since_rebuild_;
 }
 
 void IncrementalSmoother::dropExpiredHistory() {
@@ -483,20 +489,24 @@ void IncrementalSmoother::dropExpiredHistory() {
 // Solving
 
 long IncrementalSmoother::refreshValues(long low, std::vector<StateRecord*>& changed, std::vector<VecX>& before) {
+  // `before` keeps its vectors between calls, so refreshing the values allocates nothing.
+  for (StateRecord* s : changed) s->moved_index = -1;
   changed.clear();
-  before.clear();
   const std::vector<double>& d = linear_->solution();
   StateRecord* last = nullptr;
   for (long p = low; p < active_end_; ++p) {
     StateRecord* s = owner_[p];
     if (!s || s == last) continue;
     last = s;
-    VecX v = s->lin;
-    for (int i = 0; i < s->dim(); ++i) v(i) += d[s->position + i];
-    if (v == s->value) continue;
+    const double* ds = d.data() + s->position;
+    bool moved = false;
+    for (int i = 0; i < s->dim() && !moved; ++i) moved = s->lin(i) + ds[i] != s->value(i);
+    if (!moved) continue;
+    if (before.size() <= changed.size()) before.emplace_back();
+    before[changed.size()] = s->value;
+    s->moved_index = static_cast<long>(changed.size());
     changed.push_back(s);
-    before.push_back(s->value);
-    s->value = std::move(v);
+    for (int i = 0; i < s->dim(); ++i) s->value(i) = s->lin(i) + ds[i];
   }
   return static_cast<long>(changed.size());
 }
@@ -567,8 +577,14 @@ bool IncrementalSmoother::acceptOrDamp(const std::vector<StateRecord*>& relin, c
   std::set<FactorId> ids_set;
   for (const StateRecord* s : relin) ids_set.insert(s->factors.begin(), s->factors.end());
   const std::vector<FactorId> ids(ids_set.begin(), ids_set.end());
+  // Where the states of those factors were before the step.
   std::unordered_map<const StateRecord*, VecX> start;
-  for (size_t i = 0; i < changed.size(); ++i) start.emplace(changed[i], before[i]);
+  for (FactorId id : ids)
+    for (StateKey k : factors_.at(id).factor->keys()) {
+      const StateRecord& s = states_.at(k);
+      if (s.moved_index >= 0 && static_cast<size_t>(s.moved_index) < changed.size() && changed[s.moved_index] == &s)
+        start.emplace(&s, before[s.moved_index]);
+    }
   if (stepLowersCost(ids, start)) {
     lambda = std::max(lambda / 10, options_.initial_lambda);
     return true;
@@ -599,7 +615,7 @@ bool IncrementalSmoother::acceptOrDamp(const std::vector<StateRecord*>& relin, c
     std::vector<StateRecord*> moved;
     std::vector<VecX> moved_before;
     refreshValues(linear_->solve(active_end_, reach_, options_.wildfire_threshold), moved, moved_before);
-    for (size_t i = 0; i < moved.size(); ++i) start.emplace(moved[i], moved_before[i]);
+    for (size_t i = 0; i < moved.size(); ++i) start.emplace(moved[i], moved_before[i]);  // no-op if known
     const bool removed = linear_->remove(rows);
     const bool lowers = stepLowersCost(ids, start);
     if (!removed) rebuild(summary);
@@ -613,12 +629,14 @@ bool IncrementalSmoother::acceptOrDamp(const std::vector<StateRecord*>& relin, c
 void IncrementalSmoother::optimize(SmootherSummary& summary) {
   summary.initial_cost = costOf(added_this_update_);
   double lambda = options_.initial_lambda;
-  std::vector<StateRecord*> changed;
-  std::vector<VecX> before;
+  std::vector<StateRecord*>& changed = changed_;
+  std::vector<VecX>& before = before_;
   for (int it = 0; it < options_.max_iterations; ++it) {
     const long low = linear_->solve(active_end_, reach_, options_.wildfire_threshold);
     summary.iterations = it + 1;
     refreshValues(low, changed, before);
+    work_.swept_positions += active_end_ - low;
+    if (it == 0) work_.moved_states = static_cast<int>(changed.size());
     bool finite = true;
     for (const StateRecord* s : changed) finite &= s->value.allFinite();
     if (!finite) {
@@ -634,6 +652,7 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
 
     // Factors to relinearise (on a relinearised state) or to reweight (robust, weight moved).
     std::set<FactorId> relin_ids;
+    work_.relinearized_states += static_cast<int>(relin.size());
     for (StateRecord* s : relin) {
       s->lin = s->value;
       relin_ids.insert(s->factors.begin(), s->factors.end());

@@ -7,10 +7,10 @@
 // One update():
 //  1. grow: the most recent marginalisations whose state fits the window again are restored (their
 //     prior is removed, the state and its raw factors come back), which asks for a refactorisation;
-//  2. refactorise from the stored linearisations when asked, every refactor_every updates, or when
-//     the reserved positions run out: CAMD order of the state graph with the states due to leave
-//     before the next refactorisation first (oldest first), the newest state last, then room for
-//     the next refactor_every states;
+//  2. refactorise from the stored linearisations when asked, when the reserved positions run out,
+//     and every refactor_every updates while states leave the window: CAMD order of the state graph
+//     with the states due to leave before the next refactorisation first (oldest first), the newest
+//     state last, then room for max(refactor_every, window) more states;
 //  3. new states take the reserved positions at the end; new factors are linearised and enter as
 //     row updates. A new state the factors leave undetermined gets a weak RegularizationFactor on
 //     the missing directions, reported as rank deficiency;
@@ -31,6 +31,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <unordered_map>
 #include <vector>
 
@@ -85,6 +86,15 @@ class IncrementalSmoother final : public Smoother {
   Footprint footprint() const;
   int refactorizations() const { return refactorizations_; }
 
+  // What the last update() did, for benchmarks and diagnostics.
+  struct UpdateWork {
+    long swept_positions = 0;    // recomputed by back-substitution, over all iterations
+    int moved_states = 0;        // states whose estimate the solves changed (first iteration)
+    int relinearized_states = 0;
+    bool refactorized = false;
+  };
+  const UpdateWork& lastUpdateWork() const { return work_; }
+
  private:
   using FactorId = std::uint64_t;
   struct StateRecord {
@@ -95,6 +105,7 @@ class IncrementalSmoother final : public Smoother {
     bool fresh = true;   // added since the last update, not placed yet
     std::vector<FactorId> factors;       // active factors on it
     std::map<StateKey, int> neighbors;   // states sharing a factor with it, and how many factors
+    long moved_index = -1;               // scratch: its place in the last solve's moved states
     int dim() const { return static_cast<int>(value.size()); }
   };
   struct FactorRecord {
@@ -150,7 +161,12 @@ class IncrementalSmoother final : public Smoother {
   long active_end_ = 0;  // one past the last position of a placed state
   std::vector<StateRecord*> owner_;  // the state at each position (null: free or dropped)
   std::vector<long> reach_;          // per position: lowest position sharing a factor with it
+  std::set<long> live_positions_;    // first positions of the placed states
+  std::vector<StateRecord*> changed_;  // scratch of optimize(): states the last solve moved,
+  std::vector<VecX> before_;           // and where they were (kept to avoid reallocating)
   int updates_since_rebuild_ = 0;
+  int marginalized_since_rebuild_ = 0;
+  UpdateWork work_;
   bool rebuild_requested_ = false;
   int refactorizations_ = 0;
 };

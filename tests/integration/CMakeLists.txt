@@ -15,7 +15,7 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGE
 
   file(GLOB CANYON_SERVER_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
   add_executable(canyon_server_core_tests ${CANYON_SERVER_CORE_TEST_SOURCES})
-  target_link_libraries(canyon_server_core_tests PRIVATE canyon_server_core canyon_integration_support
+  target_link_libraries(canyon_server_core_tests PRIVATE canyon_server_core canyon_client_common canyon_integration_support
                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(canyon_server_core_tests PRIVATE CANYON_CONFIG_DIR="${CANYON_SOURCE_DIR}/config")
   gtest_discover_tests(canyon_server_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

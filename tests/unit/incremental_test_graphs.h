@@ -34,6 +34,7 @@ struct GraphOptions {
   double outlier_probability = 0.0; // chance that a pseudorange carries a 30-40 m NLOS delay
   RobustLoss pseudorange_loss;
   double first_epoch_s = 1.0e9;     // GPS seconds of the first state
+  int key_stride = 1;               // epoch k has key k * key_stride (room for inserted states)
 };
 
 struct GraphEpoch {
@@ -79,7 +80,8 @@ inline std::vector<GraphEpoch> makeTcGraph(const GraphOptions& o) {
   std::vector<VecX> truths;
   for (int k = 0; k < o.epochs; ++k) {
     GraphEpoch e;
-    e.key = k;
+    const StateKey key = static_cast<StateKey>(k) * o.key_stride;
+    e.key = key;
     e.time = static_cast<GpsNanos>((o.first_epoch_s + k) * 1e9);
     if (k == 0) {
       e.prior_sigmas = VecX::Constant(n, 1.0);
@@ -114,13 +116,13 @@ inline std::vector<GraphEpoch> makeTcGraph(const GraphOptions& o) {
       obs.pseudorange = predictRange(s.position, x.segment<3>(L::kPosition)).range + x(L::clockIndex(s.system)) +
                         o.pseudorange_sigma * normal(rng);
       if (uniform(rng) < o.outlier_probability) obs.pseudorange += 30 + 10 * uniform(rng);
-      auto f = std::make_shared<PseudorangeFactor>(k, obs, o.pseudorange_sigma * o.pseudorange_sigma);
+      auto f = std::make_shared<PseudorangeFactor>(key, obs, o.pseudorange_sigma * o.pseudorange_sigma);
       f->setLoss(o.pseudorange_loss);
       e.factors.push_back(f);
     }
     if (uniform(rng) < o.fix_probability) {
       const Vec3 z = x.segment<3>(L::kPosition) + 5.0 * Vec3(normal(rng), normal(rng), normal(rng));
-      e.factors.push_back(std::make_shared<PositionFixFactor>(k, z, Mat3::Identity() * 25.0));
+      e.factors.push_back(std::make_shared<PositionFixFactor>(key, z, Mat3::Identity() * 25.0));
     }
     if (k >= o.loop_back && uniform(rng) < o.loop_probability) {
       // A relative constraint x_k - x_{k-j} = measured difference (F = I), as a loop closure would give.
@@ -129,7 +131,7 @@ inline std::vector<GraphEpoch> makeTcGraph(const GraphOptions& o) {
       loop.sigmas = VecX::Constant(n, 2.0);
       loop.u = x - truths[k - o.loop_back];
       for (int i = 0; i < n; ++i) loop.u(i) += loop.sigmas(i) * normal(rng);
-      e.factors.push_back(std::make_shared<TransitionFactor>(k - o.loop_back, k, loop));
+      e.factors.push_back(std::make_shared<TransitionFactor>(key - o.loop_back * o.key_stride, key, loop));
     }
     truths.push_back(x);
     out.push_back(std::move(e));

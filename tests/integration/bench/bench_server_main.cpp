@@ -96,9 +96,10 @@ struct LatencyResult {
   double wall_s = 0;
 };
 
-LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, const std::string& window) {
+LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, const std::string& window,
+                             const std::string& backend) {
   b.partition = freshPartition("latency");
-  test::ServerProcess server(serverFlags(b, {"--window", window}), b.partition);
+  test::ServerProcess server(serverFlags(b, {"--window", window, "--set", "smoother.backend=" + backend}), b.partition);
   Participant participant(b.domain);
   Writer<canyon_v1_ImuSample> imu(participant, b.qos());
   Writer<canyon_v1_PseudorangeEpoch> epochs(participant, b.qos());
@@ -128,6 +129,11 @@ LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, con
     for (const canyon_v1_EpochAck& a : acks.take(64))
       if (a.source == canyon_v1_SOURCE_PSEUDORANGE_EPOCH && waiting_for && a.epoch_seq == *waiting_for) waiting_for.reset();
   };
+  // The last epoch has no IMU after it: it waits imu_hold_s, which is not latency but the end of
+  // the stream, so it is not timed.
+  GpsNanos last_epoch = 0;
+  for (const LogRecord& r : records)
+    if (recordKind(r) == RecordKind::Gnss) last_epoch = recordTime(r);
   const Clock::time_point start = Clock::now();
   for (const LogRecord& r : records) {
     if (const auto* s = std::get_if<ImuSample>(&r)) {
@@ -136,7 +142,7 @@ LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, con
     } else if (const auto* e = std::get_if<PseudorangeEpoch>(&r)) {
       const auto deadline = Clock::now() + 30s;
       while (waiting_for && Clock::now() < deadline) poll(10ms);  // one epoch in flight
-      written[e->time] = Clock::now();
+      if (e->time != last_epoch) written[e->time] = Clock::now();
       waiting_for = epoch_seq;
       epochs.write(toWire(*e, vehicle, epoch_seq++));
     } else if (const auto* f = std::get_if<PositionFix>(&r)) {
@@ -156,6 +162,7 @@ struct RateResult {
   double rate = 0;          // samples/s (IMU) or x real time (replay)
   std::uint64_t sent = 0, received = 0, lost = 0;
   double data_s = 0, wall_s = 0;
+  double catch_up_s = 0;    // from the last write to the last acknowledgement
   bool on_schedule = false;
   bool ok() const { return sent == received && lost == 0 && on_schedule; }
 };
@@ -178,11 +185,17 @@ RateResult streamAndCount(Bench b, const std::vector<LogRecord>& records, double
   RateResult r;
   r.sent = report.imu_sent;
   r.data_s = report.data_seconds;
-  r.wall_s = report.wall_seconds;
-  // On schedule: the stream (and, for GNSS, every acknowledgement) finished within 10 % (+0.2 s)
-  // of the time the data spans at this speed.
+  r.wall_s = report.send_seconds;
+  // On schedule: the last record was written within 10 % (+0.2 s) of the time the data spans at
+  // this speed (a writer the server cannot keep up with is held back by its full reader), and
+  // every GNSS epoch was acknowledged. (The final wait for acknowledgements includes the IMU hold
+  // of the last epoch, which has no IMU after it, so it is not part of the schedule.)
+  // And the server kept up: its last acknowledgement came within 1 s of the last write (0.5 s of
+  // which is that hold), not after working off a backlog queued in its readers.
   const double due = report.data_seconds / rate_multiple;
-  r.on_schedule = report.error.empty() && report.wall_seconds <= 1.1 * due + 0.2;
+  r.catch_up_s = report.wall_seconds - report.send_seconds;
+  r.on_schedule = report.error.empty() && report.all_acknowledged && report.send_seconds <= 1.1 * due + 0.2 &&
+                  r.catch_up_s <= 1.0;
   const StatusCounts c =
       waitForStatus(status, vehicle, [&](const StatusCounts& s) { return s.imu_received >= r.sent; }, 10s);
   r.received = c.imu_received;
@@ -216,8 +229,8 @@ int main(int argc, char** argv) {
                "for docs/performance.md. Starts and stops its own canyon-server processes."};
   Bench bench;
   double duration = 300, imu_seconds = 5;
-  std::vector<double> imu_rates{1000, 2000, 5000, 10000, 20000, 50000, 100000};
-  std::vector<double> replay_speeds{25, 50, 100, 200, 400};
+  std::vector<double> imu_rates{1000, 2000, 5000, 10000, 20000, 50000, 100000, 200000};
+  std::vector<double> replay_speeds{25, 50, 100, 200, 400, 800, 1600, 3200};
   app.add_option("--domain", bench.domain, "DDS domain id (default 44)")->check(CLI::Range(0, 232));
   app.add_option("--duration", duration, "simulated drive for the latency and replay stages, s (default 300)");
   app.add_option("--imu-seconds", imu_seconds, "seconds streamed at each IMU rate (default 5)");
@@ -235,25 +248,30 @@ int main(int argc, char** argv) {
     for (const LogRecord& r : log.records)
       if (recordKind(r) != RecordKind::Truth) records.push_back(r);
 
+    const char* default_backend =
+        EstimatorOptions{}.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference";
     std::cout << fmt::format("### End-to-end latency, GNSS epoch written -> fgo-tc estimate received\n\n"
-                             "Simulated urban drive, {:.0f} s ({} epochs), all four estimators, reference smoother "
-                             "(Levenberg-Marquardt), one epoch in flight.\n\n",
+                             "Simulated urban drive, {:.0f} s ({} epochs), all four estimators (Levenberg-Marquardt, "
+                             "the default), one epoch in flight; the last epoch (no IMU after it, so it waits the "
+                             "0.5 s IMU hold) is not timed. The server's own fgo-tc update time (Status) is the "
+                             "estimator's share.\n\n",
                              duration, log.stats.gnss_epochs);
-    std::cout << "| window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) |\n"
-                 "|---|---|---|---|---|---|\n";
-    for (const std::string window : {"30", "batch"}) {
-      const LatencyResult r = measureLatency(bench, records, window);
-      std::cout << fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n",
-                               window == "batch" ? "batch" : window + " s", r.ms.size(), percentile(r.ms, 50),
-                               percentile(r.ms, 99), percentile(r.ms, 100), r.status.fgo_tc_p50_us / 1000,
-                               r.status.fgo_tc_p99_us / 1000)
-                << std::flush;
-    }
+    std::cout << "| smoother | window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) |\n"
+                 "|---|---|---|---|---|---|---|\n";
+    for (const std::string backend : {"reference", "incremental"})
+      for (const std::string window : {"30", "batch"}) {
+        const LatencyResult r = measureLatency(bench, records, window, backend);
+        std::cout << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n", backend,
+                                 window == "batch" ? "batch" : window + " s", r.ms.size(), percentile(r.ms, 50),
+                                 percentile(r.ms, 99), percentile(r.ms, 100), r.status.fgo_tc_p50_us / 1000,
+                                 r.status.fgo_tc_p99_us / 1000)
+                  << std::flush;
+      }
 
     std::cout << fmt::format("\n### Highest sustained IMU rate, one vehicle, real time, zero loss\n\n"
                              "Stationary IMU samples only, {:.0f} s per rate; counted by the server from seq numbers "
-                             "(Status). On schedule: finished within 10 % + 0.2 s of real time.\n\n"
-                             "| IMU rate (samples/s) | sent | received | lost | wall (s) | on schedule |\n"
+                             "(Status). On schedule: the last sample written within 10 % + 0.2 s of real time.\n\n"
+                             "| IMU rate (samples/s) | sent | received | lost | writing took (s) | on schedule |\n"
                              "|---|---|---|---|---|---|\n",
                              imu_seconds);
     double best_imu = 0;
@@ -267,14 +285,19 @@ int main(int argc, char** argv) {
     }
     std::cout << fmt::format("\nHighest rate with zero loss on schedule: **{:.0f} samples/s**.\n", best_imu);
 
-    std::cout << fmt::format("\n### Replay speed, 100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators\n\n"
-                             "| speed (x real time) | IMU sent | received | lost | wall (s) | on schedule |\n"
-                             "|---|---|---|---|---|---|\n");
+    std::cout << fmt::format("\n### Replay speed, 100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators, {} "
+                             "smoother (the default)\n\n"
+                             "Kept up: the last record written within 10 % + 0.2 s of the data's time at that "
+                             "speed, and the last epoch acknowledged within 1 s after it (0.5 s of which is the IMU "
+                             "hold of the last epoch).\n\n"
+                             "| speed (x real time) | IMU sent | received | lost | writing took (s) | last ack after (s) | kept up |\n"
+                             "|---|---|---|---|---|---|---|\n",
+                             default_backend);
     double best_speed = 0;
     for (double speed : replay_speeds) {
       const RateResult r = streamAndCount(bench, records, speed, {"--window", "30"}, "bench-replay");
-      std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {} |\n", speed, r.sent, r.received, r.lost,
-                               r.wall_s, r.on_schedule ? "yes" : "no")
+      std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {:.2f} | {} |\n", speed, r.sent, r.received, r.lost,
+                               r.wall_s, r.catch_up_s, r.on_schedule ? "yes" : "no")
                 << std::flush;
       if (!r.ok()) break;
       best_speed = speed;

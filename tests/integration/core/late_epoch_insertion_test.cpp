@@ -2,6 +2,7 @@
 // its window where it belongs, and from then on agrees with the offline runner that had the epoch
 // in its right place; the EKF refuses it as late and stays exactly what it was without it; an
 // epoch older than the window tail is refused; a smoother that cannot insert says so.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,9 +60,11 @@ std::vector<EpochResult> feed(Estimator& e, const std::vector<LogRecord>& record
   return out;
 }
 
+// The reference smoother (WindowSmoother), whose insertion these tests hold to the offline runner.
 EstimatorOptions withWindow(double window_s) {
   EstimatorOptions o;
   o.smoother.window_s = window_s;
+  o.smoother.backend = SmootherBackend::Reference;
   return o;
 }
 
@@ -117,21 +120,21 @@ double insertionGap(EstimatorKind kind, const EstimatorOptions& options) {
 
 TEST(LateEpochInsertion, FgoTcWithTheEpochInsertedAgreesWithTheOfflineRunWithinAMicrometre) {
   const double gap = insertionGap(EstimatorKind::FgoTc, gaussNewton(kBatch));
-  RecordProperty("max_position_gap_m", std::to_string(gap));
+  RecordProperty("max_position_gap_m", fmt::format("{:.3g}", gap));
   EXPECT_LT(gap, 1e-6);
 }
 
 TEST(LateEpochInsertion, FgoLcWithTheFixInsertedAgreesWithTheOfflineRunWithinAMicrometre) {
   const double gap = insertionGap(EstimatorKind::FgoLc, gaussNewton(kBatch));
-  RecordProperty("max_position_gap_m", std::to_string(gap));
+  RecordProperty("max_position_gap_m", fmt::format("{:.3g}", gap));
   EXPECT_LT(gap, 1e-6);
 }
 
 TEST(LateEpochInsertion, WithDefaultLevenbergMarquardtTheGapStaysWithinItsStoppingTolerance) {
   const double tc = insertionGap(EstimatorKind::FgoTc, withWindow(kBatch));
   const double lc = insertionGap(EstimatorKind::FgoLc, withWindow(kBatch));
-  RecordProperty("fgo_tc_max_gap_m", std::to_string(tc));
-  RecordProperty("fgo_lc_max_gap_m", std::to_string(lc));
+  RecordProperty("fgo_tc_max_gap_m", fmt::format("{:.3g}", tc));
+  RecordProperty("fgo_lc_max_gap_m", fmt::format("{:.3g}", lc));
   EXPECT_LT(tc, 1e-3);
   EXPECT_LT(lc, 1e-3);
 }
@@ -178,23 +181,29 @@ TEST(LateEpochInsertion, EpochOlderThanTheWindowTailIsRefusedAsLate) {
   EXPECT_EQ(late, 1);
 }
 
-TEST(LateEpochInsertion, SmootherWithoutInsertionRefusesWithTheReasonOrInsertsCorrectly) {
+TEST(LateEpochInsertion, IncrementalSmootherInsertsCloseToItsOwnOfflineRunOrRefusesWithTheReason) {
   const std::vector<LogRecord> records = test::streamedRecords(test::simulatedDrive());
   const Delayed d = delayEpoch(records, 60, 3);
-  EstimatorOptions options = withWindow(30);
+  EstimatorOptions options = withWindow(kBatch);
   options.smoother.backend = SmootherBackend::Incremental;
   auto fgo = Estimator::create(EstimatorKind::FgoTc, options);
   int late = 0;
+  bool inserted = false;
   for (const EpochResult& r : feed(*fgo, d.records)) {
     if (!r.late) continue;
     ++late;
-    if (r.accepted) {
-      EXPECT_TRUE(r.inserted);  // the incremental smoother learnt to insert
-    } else {
+    inserted = r.accepted && r.inserted;
+    if (!r.accepted) {
       EXPECT_NE(r.reason.find("not supported"), std::string::npos) << r.reason;
     }
   }
   EXPECT_EQ(late, 1);
+  if (!inserted) return;
+  // It inserts: its estimates from then on stay within its own approximation (relinearisation
+  // threshold, partial back-substitution) of the in-order run with the same backend.
+  const double gap = insertionGap(EstimatorKind::FgoTc, options);
+  RecordProperty("max_position_gap_m", fmt::format("{:.3g}", gap));
+  EXPECT_LT(gap, 1e-2);
 }
 
 TEST(WindowSmootherInsertion, StateOutsideTheWindowOrAtAnExistingKeyIsRefused) {

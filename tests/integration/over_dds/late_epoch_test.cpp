@@ -2,6 +2,7 @@
 // insert it where it belongs (from then on they agree with the offline runner that had it in its
 // place, within a micrometre), the EKFs refuse it as late with a Diagnostic and stay bit for bit
 // what they are without it.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -43,12 +44,15 @@ TEST_F(LateEpoch, FactorGraphInsertsItAndAgreesWithTheOfflineRunEkfRefusesIt) {
   // Batch (the default window): nothing is marginalised before the insertion. Gauss-Newton: it
   // converges to the optimum (see tests/integration/core/late_epoch_insertion_test.cpp for why
   // Levenberg-Marquardt's stopping point would hide the comparison).
+  // The reference smoother: its insertion is what is held to 1e-6 m.
   EstimatorOptions batch;
   batch.smoother.levenberg_marquardt = false;
+  batch.smoother.backend = SmootherBackend::Reference;
   const OfflineRun in_place = runOffline(records, batch, OfflineRunOptions{});
   const OfflineRun without_it = runOffline(without, batch, OfflineRunOptions{});
 
-  startServer({"--window", "batch", "--set", "smoother.levenberg_marquardt=false"});
+  startServer({"--window", "batch", "--set", "smoother.levenberg_marquardt=false", "--set",
+               "smoother.backend=reference"});
   Reader<canyon_v1_Estimate> estimates(participant(), qos());
   Reader<canyon_v1_Diagnostic> diagnostics(participant(), qos());
   ASSERT_TRUE(estimates.waitForMatch(20s) && diagnostics.waitForMatch(20s));
@@ -99,7 +103,7 @@ TEST_F(LateEpoch, FactorGraphInsertsItAndAgreesWithTheOfflineRunEkfRefusesIt) {
     }
     EXPECT_GT(compared, 50);
     EXPECT_LT(gap, 1e-6);
-    RecordProperty(std::string(estimatorName(kind)) + "_max_gap_m", std::to_string(gap));
+    RecordProperty(std::string(estimatorName(kind)) + "_max_gap_m", fmt::format("{:.3g}", gap));
   }
   const auto diags = collect<canyon_v1_Diagnostic>(diagnostics, [](const auto& got) { return got.size() >= 2; }, 10s);
   int ekf_late = 0;

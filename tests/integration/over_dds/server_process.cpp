@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <filesystem>
@@ -70,7 +71,9 @@ std::string scratchDirectory() {
 ServerProcess::ServerProcess(const std::vector<std::string>& flags, const std::string& partition) {
   log_path_ = scratchDirectory() + "/canyon-server.log";
   std::vector<std::string> args = flags;
-  args.insert(args.end(), {"--partition", partition, "--log-level", "debug"});
+  args.insert(args.end(), {"--partition", partition});
+  // Debug by default: every diagnostic is logged, which is what a failing test wants to see.
+  if (std::find(flags.begin(), flags.end(), "--log-level") == flags.end()) args.insert(args.end(), {"--log-level", "debug"});
   pid_ = spawn(CANYON_SERVER_EXE, args, log_path_);
 }
 

@@ -1,0 +1,158 @@
+// canyon-bench-smoother: per-epoch update time of the smoothers on the same FGO-TC problem (the
+// same factors, the same machine, one run), as p50 / p99 tables per window with ratios, and the
+// whole-log time of a 1-hour batch run; the targets of the incremental smoother are checked and
+// reported as met or missed. --quick runs a short version (well under a minute) that CI uses as a
+// smoke test. docs/performance.md has the figures and how to read them.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench_scenario.h"
+#include "smoother_runs.h"
+
+namespace canyon::bench {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string windowLabel(double w) {
+  if (!std::isfinite(w)) return "batch";
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", w);
+  return text;
+}
+
+struct Cell {
+  Percentiles cpu, wall;
+  double gap_to_reference = std::nan("");  // m, largest window-state position gap
+};
+
+std::string loadAverage() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "n/a";
+  char text[64] = {0};
+  if (!std::fgets(text, sizeof text, f)) text[0] = 0;
+  std::fclose(f);
+  std::string s(text);
+  return s.substr(0, s.find(' ', s.find(' ', s.find(' ') + 1) + 1));
+}
+
+struct RunOptions {
+  bool quick = false;
+  double duration_s = 900;           // of the per-epoch runs
+  std::vector<double> windows;       // empty: the default set (0 or a negative value: batch)
+  std::vector<std::string> solvers;  // empty: all
+  bool whole_log = true;
+};
+
+int run(const RunOptions& ro) {
+  const bool quick = ro.quick;
+  const double duration = quick ? 180 : ro.duration_s;
+  std::vector<double> windows = quick ? std::vector<double>{1, 10, 30, kInf} : std::vector<double>{1, 5, 10, 30, 256, kInf};
+  if (!ro.windows.empty()) {
+    windows.clear();
+    for (double w : ro.windows) windows.push_back(w > 0 ? w : kInf);
+  }
+  std::vector<Solver> solvers;
+  for (Solver s : {Solver::Reference, Solver::IncrementalCholesky, Solver::IncrementalQr, Solver::Ceres})
+    if (ro.solvers.empty() || std::find(ro.solvers.begin(), ro.solvers.end(), solverName(s)) != ro.solvers.end())
+      solvers.push_back(s);
+  const EstimatorOptions options = benchmarkOptions();
+  const TcProblem problem = openSkyProblem(duration);
+  std::printf("canyon-bench-smoother%s: FGO-TC on the bundled scenario with open sky, %zu epochs at 1 Hz, "
+              "%.1f pseudoranges per epoch from %d constellations; load average %s\n",
+              quick ? " --quick" : "", problem.epochs.size(), problem.mean_satellites, problem.constellations,
+              loadAverage().c_str());
+  std::printf("per-epoch update time (update() and reading the newest estimate), ms of thread CPU time "
+              "[wall time], over the epochs after the window has filled\n\n");
+
+  std::map<std::pair<double, Solver>, Cell> cells;
+  std::printf("%-7s %-22s %9s %9s %9s %16s %8s %14s\n", "window", "solver", "p50", "p99", "max", "p50 [p99] wall", "epochs",
+              "gap to ref (m)");
+  for (double w : windows) {
+    EpochTimes reference;
+    for (Solver s : solvers) {
+      auto smoother = makeSolver(s, w, options);
+      const EpochTimes t = replay(*smoother, problem, 0, true);
+      // Steady state: once the window has filled (batch: every epoch).
+      const size_t from = std::isfinite(w) ? static_cast<size_t>(w) + 1 : 0;
+      Cell c{percentiles(t.cpu_s, from), percentiles(t.wall_s, from)};
+      if (s == Solver::Reference) reference = t;
+      else if (!reference.windows.empty()) c.gap_to_reference = largestPositionGap(reference, t);
+      cells[{w, s}] = c;
+      std::printf("%-7s %-22s %9.3f %9.3f %9.3f %8.3f [%6.3f] %8zu %14.2e\n", windowLabel(w).c_str(), solverName(s).c_str(),
+                  c.cpu.p50 * 1e3, c.cpu.p99 * 1e3, c.cpu.max * 1e3, c.wall.p50 * 1e3, c.wall.p99 * 1e3, c.cpu.count,
+                  c.gap_to_reference);
+      std::fflush(stdout);
+    }
+  }
+
+  const bool all = solvers.size() == std::size(kAllSolvers);
+  if (all) std::printf("\nratios of p50 (CPU): how many times faster the incremental Cholesky path is\n");
+  if (all) std::printf("%-7s %12s %12s %12s\n", "window", "ceres/inc", "ref/inc", "qr/inc");
+  for (double w : all ? windows : std::vector<double>{}) {
+    const double inc = cells[{w, Solver::IncrementalCholesky}].cpu.p50;
+    std::printf("%-7s %12.1f %12.1f %12.2f\n", windowLabel(w).c_str(), cells[{w, Solver::Ceres}].cpu.p50 / inc,
+                cells[{w, Solver::Reference}].cpu.p50 / inc, cells[{w, Solver::IncrementalQr}].cpu.p50 / inc);
+  }
+
+  if (!ro.whole_log) return 0;
+  // The whole log at batch window: an hour at 1 Hz (quick: ten minutes).
+  const double log_s = quick ? 600 : 3600;
+  const TcProblem hour = openSkyProblem(log_s);
+  std::printf("\nwhole log, batch window, %zu epochs:\n", hour.epochs.size());
+  std::map<Solver, EpochTimes> whole;
+  for (Solver s : {Solver::IncrementalCholesky, Solver::IncrementalQr}) {
+    auto smoother = makeSolver(s, kInf, options);
+    whole[s] = replay(*smoother, hour, 0, false);
+    const Percentiles p = percentiles(whole[s].cpu_s, 0);
+    std::printf("  %-22s total %.3f s CPU (%.3f s wall), per epoch p50 %.3f ms p99 %.3f ms max %.3f ms\n",
+                solverName(s).c_str(), whole[s].total_cpu_s, whole[s].total_wall_s, p.p50 * 1e3, p.p99 * 1e3, p.max * 1e3);
+  }
+
+  const bool have_targets = all && std::count(windows.begin(), windows.end(), 256.0) && std::count(windows.begin(), windows.end(), 10.0);
+  if (!quick && have_targets) {
+    std::printf("\ntargets (incremental Cholesky):\n");
+    auto report = [](const char* what, double value, bool at_least, double limit, const char* unit) {
+      const bool met = at_least ? value >= limit : value <= limit;
+      std::printf("  %-40s %9.3f %-3s (target %s %.3f) %s\n", what, value, unit, at_least ? ">=" : "<=", limit,
+                  met ? "met" : "MISSED");
+    };
+    const Cell& c256 = cells[{256.0, Solver::IncrementalCholesky}];
+    const Cell& c10 = cells[{10.0, Solver::IncrementalCholesky}];
+    report("Ceres p50 / incremental p50 at 256 s", cells[{256.0, Solver::Ceres}].cpu.p50 / c256.cpu.p50, true, 10, "x");
+    report("p50 at 256 s / p50 at 10 s", c256.cpu.p50 / c10.cpu.p50, false, 1.5, "x");
+    report("p99 at 256 s", c256.cpu.p99 * 1e3, false, 1.0, "ms");
+    report("1-hour batch, whole log", whole[Solver::IncrementalCholesky].total_cpu_s, false, 2.0, "s");
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace canyon::bench
+
+int main(int argc, char** argv) {
+  CLI::App app{"Per-epoch update time of canyon's smoothers against the reference re-solve and Ceres"};
+  canyon::bench::RunOptions o;
+  app.add_flag("--quick", o.quick, "short run for CI (under a minute)");
+  app.add_option("--duration", o.duration_s, "seconds of the simulated drive for the per-epoch runs")->check(CLI::PositiveNumber);
+  app.add_option("--windows", o.windows, "windows in seconds (0: batch); default 1 5 10 30 256 batch");
+  app.add_option("--solvers", o.solvers, "incremental-cholesky, incremental-qr, reference, ceres; default all");
+  bool no_whole_log = false;
+  app.add_flag("--no-whole-log", no_whole_log, "skip the 1-hour batch run");
+  CLI11_PARSE(app, argc, argv);
+  o.whole_log = !no_whole_log;
+  try {
+    return canyon::bench::run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "canyon-bench-smoother: %s\n", e.what());
+    return 1;
+  }
+}

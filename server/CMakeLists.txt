@@ -8,3 +8,4 @@ target_link_libraries(canyon_server_core PUBLIC canyon_wire canyon::solver yaml-
 
 add_executable(canyon-server main.cpp)
 target_link_libraries(canyon-server PRIVATE canyon_server_core CLI11::CLI11)
+install(TARGETS canyon-server)

@@ -9,4 +9,5 @@ if(TARGET canyon_wire)
 
   add_executable(canyon-ctl main.cpp)
   target_link_libraries(canyon-ctl PRIVATE canyon_ctl CLI11::CLI11)
+  install(TARGETS canyon-ctl)
 endif()

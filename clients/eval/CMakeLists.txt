@@ -18,3 +18,4 @@ target_compile_definitions(canyon_eval PRIVATE
 
 add_executable(canyon-eval main.cpp)
 target_link_libraries(canyon-eval PRIVATE canyon_eval CLI11::CLI11)
+install(TARGETS canyon-eval)

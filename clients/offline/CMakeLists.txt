@@ -1,2 +1,3 @@
 add_executable(canyon-offline main.cpp)
 target_link_libraries(canyon-offline PRIVATE canyon::solver CLI11::CLI11 fmt::fmt)
+install(TARGETS canyon-offline)

@@ -12,4 +12,5 @@ if(TARGET canyon_wire)
 
   add_executable(canyon-record main.cpp)
   target_link_libraries(canyon-record PRIVATE canyon_record CLI11::CLI11)
+  install(TARGETS canyon-record)
 endif()

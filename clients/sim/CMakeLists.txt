@@ -10,3 +10,4 @@ target_compile_definitions(canyon_sim PUBLIC CANYON_SCENARIO_DIR="${CANYON_SOURC
 
 add_executable(canyon-sim main.cpp)
 target_link_libraries(canyon-sim PRIVATE canyon_sim CLI11::CLI11)
+install(TARGETS canyon-sim)

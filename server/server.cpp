@@ -292,6 +292,13 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
   }
 }
 
+void Server::publishRetired(Vehicle& v, const std::vector<RetiredWindow>& retired) {
+  for (const RetiredWindow& w : retired) {
+    const OutputContext context{v.session.id(), w.kind, w.window_s, w.clock_mask};
+    for (const StateEstimate& s : w.states) final_writer_.write(makeFinalState(context, s, v.final_seq++));
+  }
+}
+
 void Server::acknowledge(Vehicle& v, GnssSource source, std::uint64_t epoch_seq, GpsNanos time, bool used) {
   writeOrCount(ack_writer_, makeEpochAck(v.session.id(), source, epoch_seq, time, used, v.ack_seq++));
 }
@@ -350,6 +357,7 @@ void Server::takeControl() {
       order.command = controlCommandOf(*command);
       order.window_s = req.batch ? std::numeric_limits<double>::infinity() : req.window_s;
       const ControlOutcome outcome = v->session.control(order);
+      publishRetired(*v, v->session.takeRetired());
       reply->ok = outcome.ok;
       copyTruncated(reply->reason, outcome.reason);
       reply->batch = std::isinf(outcome.window_s);
@@ -449,6 +457,13 @@ void Server::shutdown() {
   stepVehicles(Clock::now(), true, true);  // epochs still waiting for IMU: process them now
   takeControl();
   publishStatusIfDue(Clock::now(), true);
+  // The states still in the windows are final now: a recorder gets every state's final value.
+  std::size_t final_states = 0;
+  for (auto& [id, v] : vehicles_) {
+    const std::vector<RetiredWindow> retired = v->session.finish();
+    for (const RetiredWindow& w : retired) final_states += w.states.size();
+    publishRetired(*v, retired);
+  }
   // Nothing in flight may be lost: wait for every reader to acknowledge (bounded).
   const auto remaining = [&] {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::max(Clock::duration::zero(), deadline - Clock::now()));
@@ -463,9 +478,9 @@ void Server::shutdown() {
   acked &= status_writer_.waitForAcks(remaining());
   acked &= reply_writer_.waitForAcks(remaining());
   spdlog::info("stopped after {} drain passes: {} IMU samples, {} pseudorange epochs, {} fixes received; {} epochs "
-               "processed, {} samples rejected, {} lost; outputs {}acknowledged",
+               "processed, {} samples rejected, {} lost; {} final states of open windows published; outputs {}acknowledged",
                passes, totals_.imu_received, totals_.epochs_received, totals_.fixes_received, totals_.epochs_processed,
-               totals_.rejected, totals_.lost, acked ? "" : "NOT all ");
+               totals_.rejected, totals_.lost, final_states, acked ? "" : "NOT all ");
 }
 
 }  // namespace canyon

@@ -4,8 +4,11 @@
 // types (rejecting bad ones with a Diagnostic), hands them to one VehicleSession per vehicle id,
 // and publishes what the sessions produce: estimates, smoothed windows, final states, residuals,
 // an EpochAck per GNSS sample (processed or rejected), control replies, and a Status per vehicle every status_period_s.
+// Every state a factor graph held gets exactly one FinalState: when it leaves the window, or when
+// the window stops (the estimator is disabled or reset, or the server shuts down).
 // One thread; every wait is bounded. run() returns after stop was requested and the server has
-// drained its readers, processed pending epochs, published and waited (bounded) for acks.
+// drained its readers, processed pending epochs, published the final states of every window and
+// waited (bounded) for acks.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -66,6 +69,8 @@ class Server {
 
   Vehicle* vehicleFor(const std::string& id, const char* topic, const WireHeader& header);
   void publish(Vehicle& v, const SessionStep& step);
+  // A FinalState for every state of windows that stopped (disable, reset, shutdown).
+  void publishRetired(Vehicle& v, const std::vector<RetiredWindow>& retired);
   // The EpochAck for a GNSS sample the server is done with (processed or rejected).
   void acknowledge(Vehicle& v, GnssSource source, std::uint64_t epoch_seq, GpsNanos time, bool used);
   void diagnose(Vehicle* v, const char* topic, const WireHeader& header, std::int32_t code, const std::string& reason);

@@ -31,6 +31,28 @@ void VehicleSession::start(EstimatorKind kind) {
   if (isFactorGraph(kind)) s.estimator->setWindow(s.window_s);
 }
 
+void VehicleSession::retire(EstimatorKind kind) {
+  const Slot& s = slot(kind);
+  if (!s.estimator || !isFactorGraph(kind)) return;
+  const std::uint8_t mask = couplingOf(kind) == Coupling::Tight ? systems_seen_ : std::uint8_t{0};
+  RetiredWindow r{kind, s.window_s, mask, s.estimator->heldStates()};
+  if (!r.states.empty()) retired_.push_back(std::move(r));
+}
+
+std::vector<RetiredWindow> VehicleSession::takeRetired() {
+  std::vector<RetiredWindow> out;
+  out.swap(retired_);
+  return out;
+}
+
+std::vector<RetiredWindow> VehicleSession::finish() {
+  for (EstimatorKind kind : kAllEstimators) {
+    retire(kind);
+    slot(kind).estimator.reset();
+  }
+  return takeRetired();
+}
+
 std::optional<Rejection> VehicleSession::addImu(const SequencedImu& imu, WallClock::time_point now) {
   return aligner_.addImu(imu, now);
 }
@@ -149,11 +171,17 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
         if (!slot(k).estimator) start(k);
       break;
     case ControlCommand::Disable:
-      for (EstimatorKind k : targets) slot(k).estimator.reset();
+      for (EstimatorKind k : targets) {
+        retire(k);
+        slot(k).estimator.reset();
+      }
       break;
     case ControlCommand::Reset:
       for (EstimatorKind k : targets)
-        if (slot(k).estimator) start(k);
+        if (slot(k).estimator) {
+          retire(k);
+          start(k);
+        }
       if (!order.estimator) {
         // The whole vehicle starts over: the stream may begin again at any time.
         aligner_.reset();

@@ -56,6 +56,15 @@ struct SessionStep {
   std::vector<RejectedImu> imu_rejections;  // refused by the estimators (after the aligner took them)
 };
 
+// The states a factor graph still held when it stopped (shutdown, disable, reset): their values
+// are final, so each is published as a FinalState like a state that left the window.
+struct RetiredWindow {
+  EstimatorKind kind = EstimatorKind::FgoTc;
+  double window_s = 0;  // in force when it stopped (infinity = batch)
+  std::uint8_t clock_mask = 0;  // systemsSeen() when it stopped, for a tightly coupled one
+  std::vector<StateEstimate> states;  // oldest first
+};
+
 struct EstimatorState {
   EstimatorKind kind = EstimatorKind::EkfLc;
   bool enabled = false;
@@ -78,7 +87,13 @@ class VehicleSession {
   // Feeds the estimators what the aligner releases (see TimeAligner::release).
   SessionStep step(WallClock::time_point now, bool holds_may_expire, bool flush);
 
+  // A disable or reset of a factor graph retires its window (see takeRetired).
   ControlOutcome control(const ControlOrder& order);
+  // The windows retired by control orders since the last call.
+  std::vector<RetiredWindow> takeRetired();
+  // At shutdown: retires every factor graph still running (after the last epoch was processed)
+  // and returns everything not yet taken. The session estimates nothing afterwards.
+  std::vector<RetiredWindow> finish();
 
   std::vector<EstimatorState> estimatorStates() const;  // the four kinds, in kind order
   const Estimator* estimator(EstimatorKind kind) const;  // nullptr when disabled
@@ -99,6 +114,7 @@ class VehicleSession {
   Slot& slot(EstimatorKind kind) { return slots_[static_cast<std::size_t>(kind)]; }
   const Slot& slot(EstimatorKind kind) const { return slots_[static_cast<std::size_t>(kind)]; }
   void start(EstimatorKind kind);
+  void retire(EstimatorKind kind);  // keeps a factor graph's held states in retired_
   void feedImu(const SequencedImu& imu, SessionStep& step);
   void feedEpoch(const GnssEpoch& epoch, SessionStep& step);
   ControlOutcome describe(std::optional<EstimatorKind> kind) const;
@@ -109,6 +125,7 @@ class VehicleSession {
   std::array<Slot, 4> slots_;
   GpsNanos newest_epoch_time_ = 0;
   std::uint8_t systems_seen_ = 0;
+  std::vector<RetiredWindow> retired_;
 };
 
 }  // namespace canyon

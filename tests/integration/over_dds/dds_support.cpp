@@ -26,7 +26,11 @@ QosOptions qosFor(const std::string& partition) {
   return q;
 }
 
-VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling) {
+namespace {
+
+// Estimate and WindowState name the state fields alike.
+template <class Wire>
+VecX stateFromWire(const Wire& e, Coupling coupling) {
   using L = StateLayout;
   VecX x = VecX::Zero(L::dimension(coupling));
   for (int i = 0; i < 3; ++i) {
@@ -40,6 +44,11 @@ VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling) {
   }
   return x;
 }
+
+}  // namespace
+
+VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling) { return stateFromWire(e, coupling); }
+VecX stateOf(const canyon_v1_WindowState& w, Coupling coupling) { return stateFromWire(w, coupling); }
 
 ControlClient::ControlClient(const Participant& participant, const QosOptions& qos)
     : writer_(participant, qos), reader_(participant, qos) {}

@@ -1,0 +1,69 @@
+// At SIGTERM the server publishes what it owes: besides the states that left the window while
+// streaming, a FinalState for every state still in a factor graph's window, so that a recorder
+// holds exactly one final state per epoch, and these are bit for bit the offline runner's
+// smoothed estimates (departed states, then the states held at the end of the log).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+
+#include "server/estimator_codes.h"
+#include "server_fixture.h"
+#include "solver/evaluation/offline_run.h"
+#include "support/simulated_drive.h"
+
+namespace canyon::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+class ShutdownFinalStates : public ServerTest {};
+
+TEST_F(ShutdownFinalStates, EveryEpochGetsExactlyOneFinalStateEqualToTheOfflineSmoothedEstimate) {
+  startServer({"--window", "10"});
+  Reader<canyon_v1_FinalState> finals(participant(), qos());
+  const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
+  EstimatorOptions options;
+  options.smoother.window_s = 10;  // the server's
+  const OfflineRun offline = runOffline(records, options, OfflineRunOptions{});
+  ASSERT_TRUE(finals.waitForMatch(20s));
+  LogStreamer streamer(participant(), qos(), streamOptions("car-shutdown"));
+  ASSERT_TRUE(streamer.waitForServer());
+  const StreamReport report = streamer.stream(records);
+  ASSERT_TRUE(report.all_acknowledged) << report.error;
+
+  // Before the stop: only the states that left the 10 s window.
+  std::size_t expected = 0;
+  for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc}) expected += offline.find(kind)->smoothed.size();
+  auto got = collect<canyon_v1_FinalState>(finals, [](const auto&) { return false; }, 2s);
+  EXPECT_GT(got.size(), 0u);
+  EXPECT_LT(got.size(), expected) << "states still in the window are not final before the stop";
+
+  stopServer();  // SIGTERM; the server waits for this reader to acknowledge before it exits
+  const auto rest = collect<canyon_v1_FinalState>(
+      finals, [&](const auto& more) { return got.size() + more.size() >= expected; }, 20s);
+  got.insert(got.end(), rest.begin(), rest.end());
+  EXPECT_EQ(got.size(), expected);
+  EXPECT_NE(serverLog().find("final states of open windows published"), std::string::npos);
+
+  std::map<std::uint8_t, std::vector<canyon_v1_FinalState>> by;
+  for (const auto& f : got) by[f.estimator].push_back(f);
+  for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc}) {
+    SCOPED_TRACE(std::string(estimatorName(kind)));
+    const EstimatorRun& run = *offline.find(kind);
+    auto& mine = by[wireEstimatorCode(kind)];
+    std::sort(mine.begin(), mine.end(), [](const auto& a, const auto& b) { return a.seq < b.seq; });
+    // One per epoch the estimator used, none twice.
+    ASSERT_EQ(mine.size(), run.realtime.size());
+    ASSERT_EQ(mine.size(), run.smoothed.size());
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      ASSERT_EQ(mine[i].time_ns, run.realtime[i].time) << i;
+      ASSERT_EQ(mine[i].time_ns, run.smoothed[i].time) << i;
+      const VecX x = stateOf(mine[i].state, couplingOf(kind));
+      ASSERT_EQ(std::memcmp(x.data(), run.smoothed[i].state.data(), sizeof(double) * x.size()), 0) << "state " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace canyon::test

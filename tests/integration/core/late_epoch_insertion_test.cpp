@@ -181,29 +181,40 @@ TEST(LateEpochInsertion, EpochOlderThanTheWindowTailIsRefusedAsLate) {
   EXPECT_EQ(late, 1);
 }
 
-TEST(LateEpochInsertion, IncrementalSmootherInsertsCloseToItsOwnOfflineRunOrRefusesWithTheReason) {
+// The incremental smoother (the default backend) inserts too; from then on its estimates stay
+// within its own approximation (relinearisation threshold, partial back-substitution) of the
+// in-order run with the same backend.
+EstimatorOptions incremental(double window_s) {
+  EstimatorOptions o;
+  o.smoother.window_s = window_s;
+  o.smoother.backend = SmootherBackend::Incremental;
+  return o;
+}
+
+TEST(LateEpochInsertion, IncrementalSmootherInsertsAndStaysCloseToItsOwnInOrderRun) {
+  ASSERT_EQ(EstimatorOptions{}.smoother.backend, SmootherBackend::Incremental) << "the default backend";
+  for (EstimatorKind kind : {EstimatorKind::FgoTc, EstimatorKind::FgoLc}) {
+    SCOPED_TRACE(std::string(estimatorName(kind)));
+    for (double window : {kBatch, 30.0}) {
+      const double gap = insertionGap(kind, incremental(window));
+      RecordProperty(fmt::format("{}_window_{}_max_gap_m", estimatorName(kind), window), fmt::format("{:.3g}", gap));
+      EXPECT_LT(gap, 1e-5) << "window " << window;
+    }
+  }
+}
+
+TEST(LateEpochInsertion, IncrementalSmootherRefusesAnEpochOlderThanTheWindowTail) {
   const std::vector<LogRecord> records = test::streamedRecords(test::simulatedDrive());
-  const Delayed d = delayEpoch(records, 60, 3);
-  EstimatorOptions options = withWindow(kBatch);
-  options.smoother.backend = SmootherBackend::Incremental;
-  auto fgo = Estimator::create(EstimatorKind::FgoTc, options);
+  const Delayed d = delayEpoch(records, 60, 10);
+  auto fgo = Estimator::create(EstimatorKind::FgoTc, incremental(5));
   int late = 0;
-  bool inserted = false;
   for (const EpochResult& r : feed(*fgo, d.records)) {
     if (!r.late) continue;
     ++late;
-    inserted = r.accepted && r.inserted;
-    if (!r.accepted) {
-      EXPECT_NE(r.reason.find("not supported"), std::string::npos) << r.reason;
-    }
+    EXPECT_FALSE(r.accepted);
+    EXPECT_NE(r.reason.find("older than the window's oldest state"), std::string::npos) << r.reason;
   }
   EXPECT_EQ(late, 1);
-  if (!inserted) return;
-  // It inserts: its estimates from then on stay within its own approximation (relinearisation
-  // threshold, partial back-substitution) of the in-order run with the same backend.
-  const double gap = insertionGap(EstimatorKind::FgoTc, options);
-  RecordProperty("max_position_gap_m", fmt::format("{:.3g}", gap));
-  EXPECT_LT(gap, 1e-2);
 }
 
 TEST(WindowSmootherInsertion, StateOutsideTheWindowOrAtAnExistingKeyIsRefused) {

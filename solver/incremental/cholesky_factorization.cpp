@@ -25,6 +25,25 @@ std::vector<size_t> blocksByPosition(const LinearizedRows& rows) {
   return order;
 }
 
+// The block [begin, end) of the unit lower L and of D, for trailing blocks (nothing after `end`
+// couples to them).
+void trailingBlock(const cholmod_factor* f, long begin, long end, MatX& l, VecX& d) {
+  const long n = end - begin;
+  const long* lp = static_cast<const long*>(f->p);
+  const long* li = static_cast<const long*>(f->i);
+  const long* lnz = static_cast<const long*>(f->nz);
+  const double* lx = static_cast<const double*>(f->x);
+  l = MatX::Identity(n, n);
+  d.resize(n);
+  for (long j = begin; j < end; ++j) {
+    d(j - begin) = lx[lp[j]];
+    for (long q = 1; q < lnz[j]; ++q) {
+      const long i = li[lp[j] + q];
+      if (i < end) l(i - begin, j - begin) = lx[lp[j] + q];
+    }
+  }
+}
+
 }  // namespace
 
 CholeskyFactorization::~CholeskyFactorization() { release(); }
@@ -271,20 +290,9 @@ bool CholeskyFactorization::replace(const std::vector<RowReplacement>& changes) 
 }
 
 MatX CholeskyFactorization::trailingInformation(long begin, long end) const {
-  const long n = end - begin;
-  const long* lp = longs(factor_->p);
-  const long* li = longs(factor_->i);
-  const long* lnz = longs(factor_->nz);
-  const double* lx = doubles(factor_->x);
-  MatX l = MatX::Identity(n, n);
-  VecX d(n);
-  for (long j = begin; j < end; ++j) {
-    d(j - begin) = lx[lp[j]];
-    for (long q = 1; q < lnz[j]; ++q) {
-      const long i = li[lp[j] + q];
-      if (i < end) l(i - begin, j - begin) = lx[lp[j] + q];
-    }
-  }
+  MatX l;
+  VecX d;
+  trailingBlock(factor_, begin, end, l, d);
   MatX s = l * d.asDiagonal() * l.transpose();
   for (long j = begin; j < end; ++j)
     if (placeholder_[j]) s(j - begin, j - begin) -= 1.0;
@@ -358,19 +366,9 @@ long CholeskyFactorization::solve(long end, const std::vector<long>& reach, doub
 MatX CholeskyFactorization::covariance(long begin, long end, long active_end) const {
   const long n = end - begin;
   if (end == active_end) {
-    const long* lp = longs(factor_->p);
-    const long* li = longs(factor_->i);
-    const long* lnz = longs(factor_->nz);
-    const double* lx = doubles(factor_->x);
-    MatX l = MatX::Identity(n, n);
-    VecX d(n);
-    for (long j = begin; j < end; ++j) {
-      d(j - begin) = lx[lp[j]];
-      for (long q = 1; q < lnz[j]; ++q) {
-        const long i = li[lp[j] + q];
-        if (i < end) l(i - begin, j - begin) = lx[lp[j] + q];
-      }
-    }
+    MatX l;
+    VecX d;
+    trailingBlock(factor_, begin, end, l, d);
     // The last block of (L D L^T)^-1 is L_tt^-T D_t^-1 L_tt^-1.
     const MatX linv = l.triangularView<Eigen::UnitLower>().solve(MatX::Identity(n, n));
     const MatX cov = linv.transpose() * d.cwiseInverse().asDiagonal() * linv;

@@ -30,6 +30,7 @@ struct Gap {
   double position = 0;  // m, largest distance between the two estimates of any state
   double velocity = 0;  // m/s
   int states = 0;       // state comparisons made
+  int restored = 0;     // states brought back by a growing window
 };
 
 void compareWindows(const Smoother& a, const Smoother& b, size_t epoch, Gap& gap) {
@@ -61,6 +62,7 @@ Gap runPair(Smoother& a, Smoother& b, const std::vector<GraphEpoch>& graph,
     EXPECT_TRUE(sb.error.empty()) << sb.error;
     EXPECT_EQ(sa.marginalized, sb.marginalized) << "epoch " << k;
     EXPECT_EQ(sa.restored, sb.restored) << "epoch " << k;
+    gap.restored += sb.restored;
     compareWindows(a, b, k, gap);
   }
   return gap;
@@ -114,6 +116,7 @@ TEST_P(IncrementalMatchesReference, AcrossRuntimeWindowChanges) {
   const Gap gap = againstReference(graph, smootherOptions(30.0, GetParam()), 600.0, changes);
   EXPECT_LT(gap.position, 1e-3);
   EXPECT_LT(gap.velocity, 1e-3);
+  EXPECT_GE(gap.restored, 55 + 45);  // 5 -> 60 s and 60 s -> batch both grow back from the history
 }
 
 INSTANTIATE_TEST_SUITE_P(BothPaths, IncrementalMatchesReference,

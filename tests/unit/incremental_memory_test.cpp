@@ -1,7 +1,7 @@
 // Nothing grows per epoch beyond window + retention: over a 2-hour simulated run at 1 Hz (FGO-TC
-// through the real estimator, incremental backend, 30 s window, 600 s retention), the states,
-// factors, retained marginalisations, positions and stored numbers of the smoother stay flat once
-// the retention horizon is passed. They are counted, not timed. (The IMU runs at 10 Hz here to keep
+// through the real estimator, incremental backend on either linear path, 30 s window, 600 s
+// retention), the states, factors, retained marginalisations, positions and stored numbers of the
+// smoother stay flat once the retention horizon is passed. They are counted, not timed. (The IMU runs at 10 Hz here to keep
 // the test short; the smoother sees the same number of states and factors either way.)
 #include <gtest/gtest.h>
 
@@ -16,14 +16,23 @@
 namespace canyon {
 namespace {
 
-TEST(IncrementalMemory, TwoHourRunStaysFlatAfterTheRetentionHorizon) {
-  ScenarioOptions scenario = loadScenario(std::string(CANYON_CONFIG_DIR) + "/scenarios/urban_canyon.yaml");
-  scenario.drive.duration_s = 7200;
-  scenario.imu.rate_hz = 10;
-  const SimulatedLog log = simulate(scenario);
+const SimulatedLog& twoHourDrive() {
+  static const SimulatedLog log = [] {
+    ScenarioOptions scenario = loadScenario(std::string(CANYON_CONFIG_DIR) + "/scenarios/urban_canyon.yaml");
+    scenario.drive.duration_s = 7200;
+    scenario.imu.rate_hz = 10;
+    return simulate(scenario);
+  }();
+  return log;
+}
 
+class IncrementalMemory : public ::testing::TestWithParam<LinearSolverKind> {};
+
+TEST_P(IncrementalMemory, TwoHourRunStaysFlatAfterTheRetentionHorizon) {
+  const SimulatedLog& log = twoHourDrive();
   EstimatorOptions options;
   options.smoother.backend = SmootherBackend::Incremental;
+  options.smoother.linear_solver = GetParam();
   options.smoother.window_s = 30;
   options.retention_s = 600;
   auto estimator = Estimator::create(EstimatorKind::FgoTc, options);
@@ -72,6 +81,10 @@ TEST(IncrementalMemory, TwoHourRunStaysFlatAfterTheRetentionHorizon) {
   ::testing::Test::RecordProperty("stored_entries_first_hour", std::to_string(max_of(from, middle, entries)));
   ::testing::Test::RecordProperty("stored_entries_second_hour", std::to_string(max_of(middle, end, entries)));
 }
+
+INSTANTIATE_TEST_SUITE_P(BothPaths, IncrementalMemory,
+                         ::testing::Values(LinearSolverKind::Cholesky, LinearSolverKind::QR),
+                         [](const auto& info) { return info.param == LinearSolverKind::QR ? "QR" : "Cholesky"; });
 
 }  // namespace
 }  // namespace canyon

@@ -1,7 +1,8 @@
 // FGO-TC through the real estimator on the simulated urban canyon (config/scenarios/
 // urban_canyon.yaml, first 150 s): with the smoother backend switched from the reference re-solve
 // to the incremental smoother (either linear path), every state of the window, after every epoch,
-// is within 1 mm and 1 mm/s of the reference's - at fixed windows and across runtime changes.
+// is within 1 mm and 1 mm/s of the reference's - at fixed windows and across runtime changes - and
+// the two linear paths agree with each other to a micrometre.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -69,14 +70,20 @@ TEST(IncrementalOnTheSimulatedCanyon, EveryWindowStateMatchesTheReferenceAtWindo
     run.window_s = window;
     const Windows reference = runFgoTc(SmootherBackend::Reference, LinearSolverKind::Cholesky, run);
     ASSERT_GT(reference.size(), 140u);
+    std::map<LinearSolverKind, Windows> paths;
     for (LinearSolverKind kind : {LinearSolverKind::Cholesky, LinearSolverKind::QR}) {
-      const Gap gap = compare(reference, runFgoTc(SmootherBackend::Incremental, kind, run));
+      paths[kind] = runFgoTc(SmootherBackend::Incremental, kind, run);
+      const Gap gap = compare(reference, paths[kind]);
       const std::string what = "window " + std::to_string(window) + (kind == LinearSolverKind::QR ? " QR" : " Cholesky");
       EXPECT_LT(gap.position, 1e-3) << what;
       EXPECT_LT(gap.velocity, 1e-3) << what;
       EXPECT_GT(gap.states, 140) << what;
       ::testing::Test::RecordProperty("worst_position_gap_m " + what, std::to_string(gap.position));
     }
+    // The two linear paths of the incremental smoother agree with each other to a micrometre.
+    const Gap paths_gap = compare(paths[LinearSolverKind::Cholesky], paths[LinearSolverKind::QR]);
+    EXPECT_LT(paths_gap.position, 1e-6) << "window " << window;
+    EXPECT_LT(paths_gap.velocity, 1e-6) << "window " << window;
   }
 }
 
@@ -86,11 +93,17 @@ TEST(IncrementalOnTheSimulatedCanyon, EveryWindowStateMatchesTheReferenceAcrossR
   run.window_s = 30.0;
   run.window_changes = {{40, 5.0}, {70, 60.0}, {105, kInf}, {135, 10.0}};
   const Windows reference = runFgoTc(SmootherBackend::Reference, LinearSolverKind::Cholesky, run);
+  std::map<LinearSolverKind, Windows> paths;
   for (LinearSolverKind kind : {LinearSolverKind::Cholesky, LinearSolverKind::QR}) {
-    const Gap gap = compare(reference, runFgoTc(SmootherBackend::Incremental, kind, run));
+    paths[kind] = runFgoTc(SmootherBackend::Incremental, kind, run);
+    const Gap gap = compare(reference, paths[kind]);
     EXPECT_LT(gap.position, 1e-3);
     EXPECT_LT(gap.velocity, 1e-3);
+    EXPECT_GT(gap.states, 140);
   }
+  const Gap paths_gap = compare(paths[LinearSolverKind::Cholesky], paths[LinearSolverKind::QR]);
+  EXPECT_LT(paths_gap.position, 1e-6);
+  EXPECT_LT(paths_gap.velocity, 1e-6);
 }
 
 }  // namespace

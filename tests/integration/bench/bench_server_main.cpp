@@ -11,12 +11,17 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <ctime>
+#include <functional>
 #include <iostream>
 #include <map>
-#include <numeric>
+#include <optional>
 #include <thread>
 
 #include "clients/common/log_streamer.h"
@@ -66,6 +71,7 @@ struct StatusCounts {
   bool seen = false;
   std::uint64_t imu_received = 0, lost = 0, rejected = 0;
   double fgo_tc_p50_us = 0, fgo_tc_p99_us = 0;
+  std::uint64_t fgo_tc_updates = 0;
 };
 
 StatusCounts waitForStatus(Reader<canyon_v1_Status>& reader, const std::string& vehicle,
@@ -84,6 +90,7 @@ StatusCounts waitForStatus(Reader<canyon_v1_Status>& reader, const std::string& 
         if (s.estimators._buffer[i].estimator == wireEstimatorCode(EstimatorKind::FgoTc)) {
           last.fgo_tc_p50_us = s.estimators._buffer[i].latency_p50_us;
           last.fgo_tc_p99_us = s.estimators._buffer[i].latency_p99_us;
+          last.fgo_tc_updates = s.estimators._buffer[i].updates;
         }
     }
   }
@@ -152,7 +159,9 @@ LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, con
   const auto deadline = Clock::now() + 30s;
   while ((waiting_for || !written.empty()) && Clock::now() < deadline) poll(10ms);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  result.status = waitForStatus(status, vehicle, [](const StatusCounts&) { return true; }, 5s);
+  // A Status that covers every update (they come once a second).
+  const std::uint64_t updates = result.ms.size();
+  result.status = waitForStatus(status, vehicle, [&](const StatusCounts& c) { return c.fgo_tc_updates >= updates; }, 5s);
   imu.waitForAcks(10s);
   server.stop();
   return result;
@@ -220,6 +229,20 @@ std::vector<LogRecord> syntheticImu(double rate, double seconds) {
   return out;
 }
 
+// Others may share the machine: every result is printed with the load it was measured under.
+std::string loadAverage() {
+  double load[3] = {0, 0, 0};
+  if (::getloadavg(load, 3) != 3) return "unknown";
+  return fmt::format("{:.2f} / {:.2f} / {:.2f}", load[0], load[1], load[2]);
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  char text[32] = {0};
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return text;
+}
+
 }  // namespace
 }  // namespace canyon
 
@@ -248,6 +271,11 @@ int main(int argc, char** argv) {
     for (const LogRecord& r : log.records)
       if (recordKind(r) != RecordKind::Truth) records.push_back(r);
 
+    std::string command = "canyon-bench-server";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    std::cout << fmt::format("Command: `{}`; {} on {} cores (`nproc`); load average (1 / 5 / 15 min) at the "
+                             "start: {}.\n\n",
+                             command, utcNow(), std::thread::hardware_concurrency(), loadAverage());
     const char* default_backend =
         EstimatorOptions{}.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference";
     std::cout << fmt::format("### End-to-end latency, GNSS epoch written -> fgo-tc estimate received\n\n"
@@ -256,15 +284,15 @@ int main(int argc, char** argv) {
                              "0.5 s IMU hold) is not timed. The server's own fgo-tc update time (Status) is the "
                              "estimator's share.\n\n",
                              duration, log.stats.gnss_epochs);
-    std::cout << "| smoother | window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) |\n"
-                 "|---|---|---|---|---|---|---|\n";
+    std::cout << "| smoother | window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) | load after |\n"
+                 "|---|---|---|---|---|---|---|---|\n";
     for (const std::string backend : {"reference", "incremental"})
       for (const std::string window : {"30", "batch"}) {
         const LatencyResult r = measureLatency(bench, records, window, backend);
-        std::cout << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n", backend,
+        std::cout << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} | {} |\n", backend,
                                  window == "batch" ? "batch" : window + " s", r.ms.size(), percentile(r.ms, 50),
                                  percentile(r.ms, 99), percentile(r.ms, 100), r.status.fgo_tc_p50_us / 1000,
-                                 r.status.fgo_tc_p99_us / 1000)
+                                 r.status.fgo_tc_p99_us / 1000, loadAverage())
                   << std::flush;
       }
 
@@ -283,7 +311,8 @@ int main(int argc, char** argv) {
       if (!r.ok()) break;
       best_imu = rate;
     }
-    std::cout << fmt::format("\nHighest rate with zero loss on schedule: **{:.0f} samples/s**.\n", best_imu);
+    std::cout << fmt::format("\nHighest rate with zero loss on schedule: **{:.0f} samples/s** (load average after: {}).\n",
+                             best_imu, loadAverage());
 
     std::cout << fmt::format("\n### Replay speed, 100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators, {} "
                              "smoother (the default)\n\n"
@@ -303,6 +332,7 @@ int main(int argc, char** argv) {
       best_speed = speed;
     }
     std::cout << fmt::format("\nHighest replay speed kept up with, zero loss: **{:.0f}x real time**.\n", best_speed);
+    std::cout << fmt::format("\nLoad average (1 / 5 / 15 min) at the end: {} ({}).\n", loadAverage(), utcNow());
   } catch (const std::exception& e) {
     std::cerr << "canyon-bench-server: " << e.what() << "\n";
     return 1;

@@ -16,6 +16,7 @@
 #include "idl/canyon.h"
 #include "idl/decoded.h"
 #include "idl/owned_sample.h"
+#include "solver/log/log_format.h"
 #include "solver/measurements.h"
 
 namespace canyon {
@@ -31,8 +32,7 @@ Decoded<ImuSample> fromWire(const canyon_v1_ImuSample& sample);
 Decoded<PseudorangeEpoch> fromWire(const canyon_v1_PseudorangeEpoch& sample);
 Decoded<PositionFix> fromWire(const canyon_v1_PositionFix& sample);
 
-// Largest |norm - 1| accepted for an orientation quaternion (it is not renormalised, so that the
-// round trip stays exact; consumers normalise).
-inline constexpr double kQuaternionNormTolerance = 1e-3;
+// An orientation quaternion is accepted with the log format's tolerance, kQuaternionNormTolerance
+// (it is not renormalised, so that the round trip stays exact; consumers normalise).
 
 }  // namespace canyon

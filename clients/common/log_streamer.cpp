@@ -40,6 +40,20 @@ std::size_t epochStartIndex(const std::vector<LogRecord>& records, std::size_t k
   return records.size();
 }
 
+std::size_t firstEpochAfter(const std::vector<LogRecord>& records, GpsNanos time) {
+  std::size_t index = 0;
+  std::optional<GpsNanos> current;
+  for (const LogRecord& record : records) {
+    if (!isEpochRecord(record)) continue;
+    const GpsNanos t = recordTime(record);
+    if (current && t == *current) continue;
+    if (t > time) return index;
+    current = t;
+    ++index;
+  }
+  return index;
+}
+
 std::size_t countEpochs(const std::vector<LogRecord>& records, std::size_t first) {
   std::size_t n = 0;
   std::optional<GpsNanos> current;
@@ -109,20 +123,41 @@ bool LogStreamer::writeWithRetry(W& writer, const S& sample, StreamReport& repor
 
 StreamReport LogStreamer::stream(const std::vector<LogRecord>& records, const ProgressCallback& progress,
                                  const EpochHook& before_epoch, const std::atomic<bool>* stop) {
+  std::size_t i = epochStartIndex(records, options_.start_epoch);
+  const std::size_t total = countEpochs(records, i);
+  return streamFrom([&]() -> const LogRecord* { return i < records.size() ? &records[i++] : nullptr; }, total,
+                    progress, before_epoch, stop);
+}
+
+StreamReport LogStreamer::streamLive(LogReader& reader, const ProgressCallback& progress,
+                                     const std::atomic<bool>* stop) {
+  std::optional<LogRecord> current;
+  return streamFrom(
+      [&]() -> const LogRecord* {
+        current = reader.next();
+        return current ? &*current : nullptr;
+      },
+      0, progress, {}, stop);
+}
+
+StreamReport LogStreamer::streamFrom(const std::function<const LogRecord*()>& next, std::size_t epochs_total,
+                                     const ProgressCallback& progress, const EpochHook& before_epoch,
+                                     const std::atomic<bool>* stop) {
   StreamReport report;
   const Clock::time_point start = Clock::now();
-  const std::size_t first = epochStartIndex(records, options_.start_epoch);
   StreamProgress p;
-  p.epochs_total = countEpochs(records, first);
+  p.epochs_total = epochs_total;
   std::optional<GpsNanos> t0, current_epoch;
   std::size_t imu_since_poll = 0;
 
-  for (std::size_t i = first; i < records.size() && report.error.empty(); ++i) {
+  while (report.error.empty()) {
     if (stop && stop->load()) {
       report.interrupted = true;
       break;
     }
-    const LogRecord& record = records[i];
+    const LogRecord* next_record = next();
+    if (!next_record) break;
+    const LogRecord& record = *next_record;
     if (recordKind(record) == RecordKind::Truth) continue;
     const GpsNanos t = recordTime(record);
     if (!t0) t0 = t;
@@ -167,12 +202,12 @@ StreamReport LogStreamer::stream(const std::vector<LogRecord>& records, const Pr
       }
     } else if (const auto* epoch = std::get_if<PseudorangeEpoch>(&record)) {
       if (!writeWithRetry(epoch_writer_, toWire(*epoch, options_.vehicle_id, epoch_seq_), report)) break;
-      acks_.sent(canyon_v1_SOURCE_PSEUDORANGE_EPOCH, epoch_seq_++);
+      acks_.sent(canyon_v1_SOURCE_PSEUDORANGE_EPOCH, epoch_seq_++, epoch->time);
       ++report.pseudorange_epochs_sent;
       takeAcks(std::chrono::nanoseconds(0));
     } else if (const auto* fix = std::get_if<PositionFix>(&record)) {
       if (!writeWithRetry(fix_writer_, toWire(*fix, options_.vehicle_id, fix_seq_), report)) break;
-      acks_.sent(canyon_v1_SOURCE_POSITION_FIX, fix_seq_++);
+      acks_.sent(canyon_v1_SOURCE_POSITION_FIX, fix_seq_++, fix->time);
       ++report.fixes_sent;
       takeAcks(std::chrono::nanoseconds(0));
     }

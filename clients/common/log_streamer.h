@@ -19,6 +19,7 @@
 
 #include "clients/common/ack_tracker.h"
 #include "idl/dds.h"
+#include "solver/log/log_reader.h"
 #include "solver/log/log_record.h"
 
 namespace canyon {
@@ -62,6 +63,8 @@ struct StreamReport {
 // record of epoch k-1 (so the IMU between k-1 and k goes out first). records.size() when the log
 // has no epoch k; 0 for k = 0.
 std::size_t epochStartIndex(const std::vector<LogRecord>& records, std::size_t k);
+// 0-based index of the first GNSS epoch later than `time` (countEpochs(records) when none is).
+std::size_t firstEpochAfter(const std::vector<LogRecord>& records, GpsNanos time);
 // Number of GNSS epochs (distinct times of GNSS and FIX records) in records[first, end).
 std::size_t countEpochs(const std::vector<LogRecord>& records, std::size_t first = 0);
 
@@ -82,11 +85,20 @@ class LogStreamer {
   StreamReport stream(const std::vector<LogRecord>& records, const ProgressCallback& progress = {},
                       const EpochHook& before_epoch = {}, const std::atomic<bool>* stop = nullptr);
 
+  // Streams the records of `reader` as they arrive (a pipe from a receiver adapter, e.g.
+  // canyon-ubx2log --stream), each at once: the pace is the data's. start_epoch is not used.
+  StreamReport streamLive(LogReader& reader, const ProgressCallback& progress = {},
+                          const std::atomic<bool>* stop = nullptr);
+
   // Takes acks until none is outstanding or the timeout passes. True when none is.
   bool waitForAllAcks(std::chrono::nanoseconds timeout);
   const AckTracker& acks() const { return acks_; }
 
  private:
+  // The loop of stream() and streamLive(): `next` gives the records, nullptr at the end.
+  StreamReport streamFrom(const std::function<const LogRecord*()>& next, std::size_t epochs_total,
+                          const ProgressCallback& progress, const EpochHook& before_epoch,
+                          const std::atomic<bool>* stop);
   template <class W, class S>
   bool writeWithRetry(W& writer, const S& sample, StreamReport& report);
   void takeAcks(std::chrono::nanoseconds wait);

@@ -106,6 +106,7 @@ ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command co
       answer.reason = std::string(boundedView(reply.reason));
       answer.window = WindowSetting{reply.batch, reply.window_s};
       answer.enabled = reply.enabled;
+      answer.time_ns = reply.time_ns;
       outcome.answers.push_back(std::move(answer));
       answered.insert(reply.estimator);
     }

@@ -47,6 +47,7 @@ struct ControlAnswer {
   std::string reason;     // the server's, when !ok
   WindowSetting window;   // in force after the request
   bool enabled = false;
+  std::int64_t time_ns = 0;  // the server's newest processed epoch of the vehicle (0: none yet)
 };
 
 struct ControlOutcome {

@@ -9,3 +9,12 @@ if(TARGET canyon-eval AND TARGET canyon-offline AND TARGET canyon_sim)
                    ${CMAKE_CURRENT_BINARY_DIR}/offline_record_then_eval)
   set_tests_properties(eval.offline_record_then_eval PROPERTIES LABELS eval TIMEOUT 900)
 endif()
+
+# The full loop over DDS (scripts/serve-and-evaluate) against canyon-offline, with a killed and
+# resumed replay. DDS domain 90, loopback config.
+if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon-record AND TARGET canyon-eval AND TARGET canyon-sim)
+  add_test(NAME eval.dds_loop_equals_offline
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_loop_equals_offline.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/dds_loop_equals_offline 90)
+  set_tests_properties(eval.dds_loop_equals_offline PROPERTIES LABELS eval TIMEOUT 600)
+endif()

@@ -242,9 +242,10 @@ SmootherSummary IncrementalSmoother::update() {
   work_ = UpdateWork{};
   if (states_.empty()) return summary;
   restoreFitting(summary);
+  // Fresh states are the newest ones (addState takes increasing keys): look at the end only, so
+  // that an update costs nothing per state of the window.
   long fresh_dims = 0;
-  for (const auto& [k, s] : states_)
-    if (s.fresh) fresh_dims += s.dim();
+  for (auto it = states_.rbegin(); it != states_.rend() && it->second.fresh; ++it) fresh_dims += it->second.dim();
   // Refactorise when asked (restored or inserted states, numerical trouble), when the reserved
   // positions are used up, and every refactor_every updates while states leave the window (to
   // reclaim the positions they held). A growing window only runs out of reserve, which is as
@@ -371,8 +372,11 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
 void IncrementalSmoother::placeFreshStates(SmootherSummary& summary) {
   std::vector<StateKey> fresh;
   const long begin = active_end_;
-  for (auto& [k, s] : states_) {
-    if (!s.fresh) continue;
+  auto first = states_.end();
+  while (first != states_.begin() && std::prev(first)->second.fresh) --first;
+  for (auto it = first; it != states_.end(); ++it) {
+    const StateKey k = it->first;
+    StateRecord& s = it->second;
     s.position = active_end_;
     s.fresh = false;
     live_positions_.insert(s.position);

@@ -50,6 +50,7 @@ struct RunOptions {
   std::vector<double> windows;       // empty: the default set (0 or a negative value: batch)
   std::vector<std::string> solvers;  // empty: all
   bool whole_log = true;
+  double wildfire_threshold = std::nan("");  // NaN: the configured one
 };
 
 int run(const RunOptions& ro) {
@@ -64,18 +65,19 @@ int run(const RunOptions& ro) {
   for (Solver s : {Solver::Reference, Solver::IncrementalCholesky, Solver::IncrementalQr, Solver::Ceres})
     if (ro.solvers.empty() || std::find(ro.solvers.begin(), ro.solvers.end(), solverName(s)) != ro.solvers.end())
       solvers.push_back(s);
-  const EstimatorOptions options = benchmarkOptions();
+  EstimatorOptions options = benchmarkOptions();
+  if (!std::isnan(ro.wildfire_threshold)) options.smoother.wildfire_threshold = ro.wildfire_threshold;
   const TcProblem problem = openSkyProblem(duration);
   std::printf("canyon-bench-smoother%s: FGO-TC on the bundled scenario with open sky, %zu epochs at 1 Hz, "
-              "%.1f pseudoranges per epoch from %d constellations; load average %s\n",
+              "%.1f pseudoranges per epoch from %d constellations; wildfire threshold %g; load average %s\n",
               quick ? " --quick" : "", problem.epochs.size(), problem.mean_satellites, problem.constellations,
-              loadAverage().c_str());
+              options.smoother.wildfire_threshold, loadAverage().c_str());
   std::printf("per-epoch update time (update() and reading the newest estimate), ms of thread CPU time "
               "[wall time], over the epochs after the window has filled\n\n");
 
   std::map<std::pair<double, Solver>, Cell> cells;
-  std::printf("%-7s %-22s %9s %9s %9s %16s %8s %14s\n", "window", "solver", "p50", "p99", "max", "p50 [p99] wall", "epochs",
-              "gap to ref (m)");
+  std::printf("%-7s %-22s %9s %9s %9s %16s %8s %14s %7s %7s\n", "window", "solver", "p50", "p99", "max", "p50 [p99] wall",
+              "epochs", "gap to ref (m)", "swept", "refact");
   for (double w : windows) {
     EpochTimes reference;
     for (Solver s : solvers) {
@@ -87,9 +89,13 @@ int run(const RunOptions& ro) {
       if (s == Solver::Reference) reference = t;
       else if (!reference.windows.empty()) c.gap_to_reference = largestPositionGap(reference, t);
       cells[{w, s}] = c;
-      std::printf("%-7s %-22s %9.3f %9.3f %9.3f %8.3f [%6.3f] %8zu %14.2e\n", windowLabel(w).c_str(), solverName(s).c_str(),
+      std::printf("%-7s %-22s %9.3f %9.3f %9.3f %8.3f [%6.3f] %8zu %14.2e", windowLabel(w).c_str(), solverName(s).c_str(),
                   c.cpu.p50 * 1e3, c.cpu.p99 * 1e3, c.cpu.max * 1e3, c.wall.p50 * 1e3, c.wall.p99 * 1e3, c.cpu.count,
                   c.gap_to_reference);
+      // Incremental paths: median positions recomputed by back-substitution per update, and
+      // refactorisations over the whole run.
+      if (!t.swept.empty()) std::printf(" %7.0f %7d", percentiles(t.swept, from).p50, t.refactorizations);
+      std::printf("\n");
       std::fflush(stdout);
     }
   }
@@ -113,8 +119,10 @@ int run(const RunOptions& ro) {
     auto smoother = makeSolver(s, kInf, options);
     whole[s] = replay(*smoother, hour, 0, false);
     const Percentiles p = percentiles(whole[s].cpu_s, 0);
-    std::printf("  %-22s total %.3f s CPU (%.3f s wall), per epoch p50 %.3f ms p99 %.3f ms max %.3f ms\n",
-                solverName(s).c_str(), whole[s].total_cpu_s, whole[s].total_wall_s, p.p50 * 1e3, p.p99 * 1e3, p.max * 1e3);
+    std::printf("  %-22s total %.3f s CPU (%.3f s wall), per epoch p50 %.3f ms p99 %.3f ms max %.3f ms, "
+                "%d refactorisations\n",
+                solverName(s).c_str(), whole[s].total_cpu_s, whole[s].total_wall_s, p.p50 * 1e3, p.p99 * 1e3, p.max * 1e3,
+                whole[s].refactorizations);
   }
 
   const bool have_targets = all && std::count(windows.begin(), windows.end(), 256.0) && std::count(windows.begin(), windows.end(), 10.0);
@@ -145,6 +153,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration_s, "seconds of the simulated drive for the per-epoch runs")->check(CLI::PositiveNumber);
   app.add_option("--windows", o.windows, "windows in seconds (0: batch); default 1 5 10 30 256 batch");
   app.add_option("--solvers", o.solvers, "incremental-cholesky, incremental-qr, reference, ceres; default all");
+  app.add_option("--wildfire-threshold", o.wildfire_threshold, "incremental paths: back-substitution threshold (default: config)")
+      ->check(CLI::NonNegativeNumber);
   bool no_whole_log = false;
   app.add_flag("--no-whole-log", no_whole_log, "skip the 1-hour batch run");
   CLI11_PARSE(app, argc, argv);

@@ -72,6 +72,12 @@ EpochTimes replay(Smoother& smoother, const TcProblem& problem, size_t epochs, b
     out.total_cpu_s += out.cpu_s.back();
     out.total_wall_s += out.wall_s.back();
     smoother.takeDeparted();
+    if (const auto* inc = dynamic_cast<const IncrementalSmoother*>(&smoother)) {
+      const IncrementalSmoother::UpdateWork& work = inc->lastUpdateWork();
+      out.swept.push_back(static_cast<double>(work.swept_positions));
+      out.relinearized.push_back(work.relinearized_states);
+      out.refactorizations += work.refactorized ? 1 : 0;
+    }
     if (keep_windows) {
       std::vector<Vec3> w;
       for (StateKey key : smoother.activeKeys()) w.push_back(smoother.value(key).segment<3>(StateLayout::kPosition));

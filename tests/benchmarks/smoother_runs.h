@@ -25,6 +25,10 @@ struct EpochTimes {
   double total_cpu_s = 0;
   double total_wall_s = 0;
   std::vector<std::vector<Vec3>> windows;  // positions of the window's states after each update, when asked for
+  // Incremental smoother only (empty for the others): per update, the positions its
+  // back-substitutions recomputed, the states it relinearised, and whether it refactorised.
+  std::vector<double> swept, relinearized;
+  int refactorizations = 0;
 };
 
 // Replays the first `epochs` epochs (all when 0). With keep_windows, copies every window state

@@ -31,7 +31,8 @@ std::unique_ptr<LinearFactorization> makeFactorization(LinearSolverKind kind) {
   return std::make_unique<CholeskyFactorization>();
 }
 
-double maxAbs(const VecX& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+// Largest |a_i - b_i|, without a temporary vector (it runs for every state a solve moved).
+double maxAbsDifference(const VecX& a, const VecX& b) { return a.size() ? (a - b).lpNorm<Eigen::Infinity>() : 0.0; }
 
 // A relinearised factor keeps its previous Jacobian when no entry of a block moved by more than
 // this fraction of the block's largest entry (then only its right-hand side changes, which is much
@@ -651,7 +652,7 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     }
     std::vector<StateRecord*> relin;
     for (StateRecord* s : changed)
-      if (maxAbs(s->value - s->lin) > options_.relinearize_threshold) relin.push_back(s);
+      if (maxAbsDifference(s->value, s->lin) > options_.relinearize_threshold) relin.push_back(s);
     if (!relin.empty() && options_.levenberg_marquardt && !acceptOrDamp(relin, changed, before, lambda, summary)) break;
 
     // Factors to relinearise (on a relinearised state) or to reweight (robust, weight moved).

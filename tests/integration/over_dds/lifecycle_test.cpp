@@ -61,7 +61,11 @@ TEST(ReplayProgram, WithoutAServerExitsFourAfterTheMatchTimeout) {
 TEST(ReplayProgram, UnreadableLogExitsThree) {
   const std::string path = scratchDirectory() + "/empty.log";
   { std::ofstream(path) << ""; }
-  const ProcessResult r = runProgram(CANYON_REPLAY_EXE, {path, "--vehicle", "x", "--match-timeout", "1"}, 60s);
+  // Its own domain and partition all the same: nothing it might publish can reach another test.
+  const ProcessResult r = runProgram(CANYON_REPLAY_EXE,
+                                     {path, "--vehicle", "x", "--domain", std::to_string(integrationDomain()),
+                                      "--partition", uniquePartition(), "--match-timeout", "1"},
+                                     60s);
   EXPECT_EQ(r.exit_code, 3) << r.output;
 }
 

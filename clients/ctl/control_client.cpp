@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -37,12 +38,25 @@ bool ControlOutcome::allOk() const {
   return true;
 }
 
+namespace {
+// Unique to this run of the program: the server answers a repeated (client id, request id) from
+// its memory, and in containers a program is often PID 1 under the same host name every time it
+// (re)starts, so the pid alone would make a new run receive an earlier run's answer.
+std::string defaultClientId() {
+  char host[65] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  std::random_device random;
+  return fmt::format("canyon-ctl-{}-{}-{:08x}", std::string_view(host).substr(0, 24), ::getpid(),
+                     static_cast<unsigned>(random()));
+}
+}  // namespace
+
 ControlClient::ControlClient(const Participant& participant, ControlClientOptions options)
     : options_(std::move(options)),
       requests_(participant, options_.qos),
       replies_(participant, options_.qos),
       next_request_id_(1) {
-  if (options_.client_id.empty()) options_.client_id = fmt::format("canyon-ctl-{}", ::getpid());
+  if (options_.client_id.empty()) options_.client_id = defaultClientId();
 }
 
 ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command command,

@@ -23,7 +23,8 @@
 namespace canyon {
 
 struct ControlClientOptions {
-  // Echoed by the server so this client keeps only its own replies. Default: "canyon-ctl-<pid>".
+  // Echoed by the server so this client keeps only its own replies (and a repeated request is
+  // answered from its memory). Default: "canyon-ctl-<host>-<pid>-<random>", unique to each run.
   std::string client_id;
   // Longest wait for a server to match and for its reply (whole request).
   std::chrono::milliseconds timeout{5000};

@@ -682,6 +682,10 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     replaceRows(replacements, summary);
   }
   summary.final_cost = costOf(added_this_update_);
+  // The scratch list must not outlive the update: a state in it may be marginalised (freed)
+  // before the next one.
+  for (StateRecord* s : changed) s->moved_index = -1;
+  changed.clear();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -29,8 +29,12 @@ double Factor::cost(const std::vector<const VecX*>& states) const {
 }
 
 MatX sqrtInformationFromCovariance(const MatX& covariance) {
+  // Checked before inverting: a zero or singular covariance inverts to infinities, which the
+  // factorisation of the inverse does not always notice.
+  if (!covariance.allFinite() || Eigen::LLT<MatX>(covariance).info() != Eigen::Success)
+    throw std::invalid_argument("covariance is not symmetric positive definite");
   Eigen::LLT<MatX> llt(covariance.inverse());
-  if (llt.info() != Eigen::Success || !covariance.allFinite())
+  if (llt.info() != Eigen::Success || !MatX(llt.matrixU()).allFinite())
     throw std::invalid_argument("covariance is not symmetric positive definite");
   return llt.matrixU();
 }

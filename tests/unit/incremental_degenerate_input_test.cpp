@@ -10,6 +10,7 @@
 
 #include "incremental_test_graphs.h"
 #include "solver/estimation/window_smoother.h"
+#include "solver/factors/position_fix_factor.h"
 #include "solver/factors/prior_factor.h"
 #include "solver/factors/pseudorange_factor.h"
 #include "solver/factors/transition_factor.h"
@@ -83,6 +84,21 @@ TEST_F(IncrementalDegenerateInput, RefusesAnInfiniteVarianceAndFactorsOutsideThe
                 .find("not in the window"),
             std::string::npos);
   EXPECT_NE(refusal([&] { smoother.addFactor(nullptr); }).find("null"), std::string::npos);
+}
+
+TEST_F(IncrementalDegenerateInput, FixAndTransitionNoiseThatIsZeroNegativeOrNanCannotBeBuilt) {
+  // Such a factor never reaches the smoother: building it already fails, saying why.
+  const Vec3 z = smoother.value(0).head<3>();
+  for (double v : {0.0, -25.0, std::nan("")}) {
+    const Mat3 covariance = Mat3::Identity() * v;
+    EXPECT_NE(refusal([&] { PositionFixFactor(0, z, covariance); }).find("positive definite"), std::string::npos) << v;
+    ProcessModel model = *graph[1].transition;
+    model.sigmas(3) = v;
+    EXPECT_NE(refusal([&] { TransitionFactor(0, 1, model); }).find("finite and positive"), std::string::npos) << v;
+  }
+  Mat3 indefinite = Mat3::Identity() * 25.0;
+  indefinite(0, 1) = indefinite(1, 0) = 30.0;  // symmetric, but with a negative eigenvalue
+  EXPECT_NE(refusal([&] { PositionFixFactor(0, z, indefinite); }).find("positive definite"), std::string::npos);
 }
 
 TEST_F(IncrementalDegenerateInput, RefusesStatesOutOfOrderOrNotFinite) {

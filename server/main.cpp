@@ -44,8 +44,9 @@ int main(int argc, char** argv) {
       "canyon-server: GNSS/INS estimation server over DDS. Per vehicle id it runs EKF-LC, EKF-TC, FGO-LC and "
       "FGO-TC (or the ones chosen) on the IMU, pseudorange and position-fix topics, and publishes estimates, "
       "smoothed windows, final states, residuals, status and diagnostics; control requests set the window, "
-      "enable/disable estimators and reset vehicles at runtime. Runs until SIGINT/SIGTERM, then drains and "
-      "exits 0. With CYCLONEDDS_URI unset, DDS runs on the bundled loopback-only config (docs/dds.md). "
+      "enable/disable estimators and reset vehicles at runtime. Runs until SIGINT/SIGTERM, then drains its "
+      "input, publishes what it owes (a final state for every state still in a window) and exits 0. "
+      "With CYCLONEDDS_URI unset, DDS runs on the bundled loopback-only config (docs/dds.md). "
       "Precedence: built-in defaults < --config file < --estimator-config < flags. "
       "Exit codes: 0 clean stop, 1 runtime (DDS) failure, 2 bad command line or configuration."};
   std::string config_path, estimator_config, estimators_text, window_text, log_level = "info", server_id, partition;

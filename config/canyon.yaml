@@ -46,3 +46,9 @@ smoother:
   initial_lambda: 1.0e-5
   step_tolerance: 1.0e-4
   linear_solver: cholesky     # cholesky (CHOLMOD) | qr (SPQR)
+  backend: incremental        # incremental (canyon's own, kept across epochs) | reference (re-solve each epoch)
+  # Incremental backend only (docs/performance.md, "How the incremental solver works"):
+  relinearize_threshold: 1.0  # a state is relinearised when max |x - x_lin| exceeds this (m, m/s, ...)
+  refactor_every: 500         # updates between full refactorisations while states leave the window
+  wildfire_threshold: 1.0e-5  # back-substitution stops where the solution moves by less (0: full)
+  reweight_tolerance: 1.0e-4  # relative change of a robust weight that re-enters its factor

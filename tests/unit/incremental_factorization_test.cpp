@@ -58,6 +58,19 @@ std::vector<long> chainReach(long size) {
   return reach;
 }
 
+// A chain of `states` states: two unary rows on the first, then a binary row to each next state
+// and a unary row on it.
+std::vector<LinearizedRows> measuredChain(Chain& chain, int states) {
+  std::vector<LinearizedRows> rows;
+  rows.push_back(chain.unary(0));
+  rows.push_back(chain.unary(0));
+  for (int s = 0; s + 1 < states; ++s) {
+    rows.push_back(chain.binary(s));
+    rows.push_back(chain.unary(s + 1));
+  }
+  return rows;
+}
+
 std::unique_ptr<LinearFactorization> make(bool qr) {
   if (qr) return std::make_unique<QrFactorization>();
   return std::make_unique<CholeskyFactorization>();
@@ -69,13 +82,7 @@ TEST_P(Factorizations, RowUpdatesKeepTheExactSolution) {
   Chain chain;
   const int states = 8;
   const long size = (states + 2) * kDim;  // two free states at the end
-  std::vector<LinearizedRows> rows;
-  rows.push_back(chain.unary(0));
-  rows.push_back(chain.unary(0));
-  for (int s = 0; s + 1 < states; ++s) {
-    rows.push_back(chain.binary(s));
-    rows.push_back(chain.unary(s + 1));
-  }
+  std::vector<LinearizedRows> rows = measuredChain(chain, states);
   std::vector<const LinearizedRows*> in;
   for (const auto& r : rows) in.push_back(&r);
   auto f = make(GetParam());
@@ -119,13 +126,7 @@ TEST_P(Factorizations, DroppingTheLeadingStateIsExactMarginalisation) {
   Chain chain;
   const int states = 6;
   const long size = states * kDim;
-  std::vector<LinearizedRows> rows;
-  rows.push_back(chain.unary(0));
-  rows.push_back(chain.unary(0));
-  for (int s = 0; s + 1 < states; ++s) {
-    rows.push_back(chain.binary(s));
-    rows.push_back(chain.unary(s + 1));
-  }
+  std::vector<LinearizedRows> rows = measuredChain(chain, states);
   std::vector<const LinearizedRows*> in;
   for (const auto& r : rows) in.push_back(&r);
   auto f = make(GetParam());

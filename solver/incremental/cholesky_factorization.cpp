@@ -258,21 +258,7 @@ bool CholeskyFactorization::replace(const std::vector<RowReplacement>& changes) 
   std::vector<const LinearizedRows*> added, removed;
   std::vector<std::pair<long, double>> pending;  // delta_b of right-hand-side-only changes
   walk_.clear();
-  for (const RowReplacement& c : changes) {
-    if (!sameJacobians(*c.old_rows, *c.new_rows)) {
-      added.push_back(c.new_rows);
-      removed.push_back(c.old_rows);
-      continue;
-    }
-    // delta_b = -J^T (r_new - r_old)
-    const VecX dr = c.new_rows->lin.residual - c.old_rows->lin.residual;
-    for (size_t k = 0; k < c.new_rows->positions.size(); ++k) {
-      const MatX& j = c.new_rows->lin.jacobians[k];
-      const VecX g = j.transpose() * dr;
-      for (long col = 0; col < g.size(); ++col)
-        if ((j.col(col).array() != 0.0).any()) pending.emplace_back(c.new_rows->positions[k] + col, -g(col));
-    }
-  }
+  splitReplacements(changes, added, removed, pending);
   bool ok = true;
   if (!added.empty()) {
     add(added);

@@ -24,11 +24,6 @@ struct FactorizationStatus {
   std::string error;
 };
 
-struct RowReplacement {
-  const LinearizedRows* old_rows;
-  const LinearizedRows* new_rows;
-};
-
 class LinearFactorization {
  public:
   virtual ~LinearFactorization() = default;

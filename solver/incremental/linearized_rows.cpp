@@ -23,6 +23,25 @@ void addGradient(const LinearizedRows& rows, double sign, std::vector<double>& o
   }
 }
 
+void splitReplacements(const std::vector<RowReplacement>& changes, std::vector<const LinearizedRows*>& added,
+                       std::vector<const LinearizedRows*>& removed,
+                       std::vector<std::pair<long, double>>& gradient_change) {
+  for (const RowReplacement& c : changes) {
+    if (!sameJacobians(*c.old_rows, *c.new_rows)) {
+      added.push_back(c.new_rows);
+      removed.push_back(c.old_rows);
+      continue;
+    }
+    const VecX dr = c.new_rows->lin.residual - c.old_rows->lin.residual;
+    for (size_t k = 0; k < c.new_rows->positions.size(); ++k) {
+      const MatX& j = c.new_rows->lin.jacobians[k];
+      const VecX g = j.transpose() * dr;
+      for (long col = 0; col < g.size(); ++col)
+        if ((j.col(col).array() != 0.0).any()) gradient_change.emplace_back(c.new_rows->positions[k] + col, -g(col));
+    }
+  }
+}
+
 long lowestPosition(const LinearizedRows& rows, long fallback) {
   long low = fallback;
   for (size_t k = 0; k < rows.positions.size(); ++k)

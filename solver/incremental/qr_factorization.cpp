@@ -150,24 +150,13 @@ bool QrFactorization::remove(const std::vector<const LinearizedRows*>& rows) {
 
 bool QrFactorization::replace(const std::vector<RowReplacement>& changes) {
   std::vector<const LinearizedRows*> added, removed;
+  std::vector<std::pair<long, double>> rhs;
+  splitReplacements(changes, added, removed, rhs);
+  // R^T dc = -J^T (r_new - r_old): the rotated right-hand side follows without touching R.
   starts_.clear();
-  for (const RowReplacement& c : changes) {
-    if (!sameJacobians(*c.old_rows, *c.new_rows)) {
-      added.push_back(c.new_rows);
-      removed.push_back(c.old_rows);
-      continue;
-    }
-    // R^T dc = -J^T (r_new - r_old): the rotated right-hand side follows without touching R.
-    const VecX dr = c.new_rows->lin.residual - c.old_rows->lin.residual;
-    for (size_t k = 0; k < c.new_rows->positions.size(); ++k) {
-      const MatX& j = c.new_rows->lin.jacobians[k];
-      const VecX g = j.transpose() * dr;
-      for (long col = 0; col < g.size(); ++col) {
-        if (!(j.col(col).array() != 0.0).any()) continue;
-        work_[c.new_rows->positions[k] + col] -= g(col);
-        starts_.push_back(c.new_rows->positions[k] + col);
-      }
-    }
+  for (const auto& [p, v] : rhs) {
+    work_[p] += v;
+    starts_.push_back(p);
   }
   bool ok = true;
   if (!added.empty()) {

@@ -167,10 +167,11 @@ TEST(LateEpochInsertion, EkfRefusesTheLateEpochAndStaysWhatItWasWithoutIt) {
                           sizeof(double) * accepted[i].state.size()), 0) << "epoch " << i;
 }
 
-TEST(LateEpochInsertion, EpochOlderThanTheWindowTailIsRefusedAsLate) {
+// Epoch 60 arrives 10 s late into a 5 s window: refused, as late, once.
+void expectRefusedAsOlderThanTheTail(const EstimatorOptions& options) {
   const std::vector<LogRecord> records = test::streamedRecords(test::simulatedDrive());
   const Delayed d = delayEpoch(records, 60, 10);
-  auto fgo = Estimator::create(EstimatorKind::FgoTc, withWindow(5));
+  auto fgo = Estimator::create(EstimatorKind::FgoTc, options);
   int late = 0;
   for (const EpochResult& r : feed(*fgo, d.records)) {
     if (!r.late) continue;
@@ -180,6 +181,8 @@ TEST(LateEpochInsertion, EpochOlderThanTheWindowTailIsRefusedAsLate) {
   }
   EXPECT_EQ(late, 1);
 }
+
+TEST(LateEpochInsertion, EpochOlderThanTheWindowTailIsRefusedAsLate) { expectRefusedAsOlderThanTheTail(withWindow(5)); }
 
 // The incremental smoother (the default backend) inserts too; from then on its estimates stay
 // within its own approximation (relinearisation threshold, partial back-substitution) of the
@@ -204,17 +207,7 @@ TEST(LateEpochInsertion, IncrementalSmootherInsertsAndStaysCloseToItsOwnInOrderR
 }
 
 TEST(LateEpochInsertion, IncrementalSmootherRefusesAnEpochOlderThanTheWindowTail) {
-  const std::vector<LogRecord> records = test::streamedRecords(test::simulatedDrive());
-  const Delayed d = delayEpoch(records, 60, 10);
-  auto fgo = Estimator::create(EstimatorKind::FgoTc, incremental(5));
-  int late = 0;
-  for (const EpochResult& r : feed(*fgo, d.records)) {
-    if (!r.late) continue;
-    ++late;
-    EXPECT_FALSE(r.accepted);
-    EXPECT_NE(r.reason.find("older than the window's oldest state"), std::string::npos) << r.reason;
-  }
-  EXPECT_EQ(late, 1);
+  expectRefusedAsOlderThanTheTail(incremental(5));
 }
 
 TEST(WindowSmootherInsertion, StateOutsideTheWindowOrAtAnExistingKeyIsRefused) {

@@ -60,6 +60,7 @@ Qos Qos::forProfile(QosProfile profile, const QosOptions& options) {
   requirePositive(options.control_max_samples, "control_max_samples");
   requirePositive(options.stream_depth, "stream_depth");
   requirePositive(options.snapshot_depth, "snapshot_depth");
+  requirePositive(options.status_depth, "status_depth");
   requirePositive(options.max_blocking_time.count(), "max_blocking_time");
 
   Qos qos;
@@ -82,7 +83,7 @@ Qos Qos::forProfile(QosProfile profile, const QosOptions& options) {
       break;
     case QosProfile::Status:
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, options.status_depth);
       break;
   }
   return qos;

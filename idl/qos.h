@@ -8,7 +8,8 @@
 //             instance (vehicle, estimator), so a slow subscriber costs bounded memory and cannot
 //             stall the estimators; it sees gaps in seq instead. Volatile.
 //   Snapshot  SmoothedWindow: RELIABLE + KEEP_LAST snapshot_depth. Each sample supersedes the last.
-//   Status    RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1: a subscriber joining late gets the newest.
+//   Status    RELIABLE + TRANSIENT_LOCAL + KEEP_LAST status_depth (1): a subscriber joining late
+//             gets the newest. A reader that must see every snapshot (the recorder) keeps more.
 //   Control   ControlRequest, ControlReply, EpochAck: RELIABLE + KEEP_ALL, bounded. Volatile.
 // Readers and writers of one topic use the same preset; RELIABLE and TRANSIENT_LOCAL must be
 // offered by the writer and requested by the reader for them to take effect.
@@ -34,6 +35,10 @@ struct QosOptions {
   std::int32_t stream_depth = 1000;
   // Smoothed-window snapshots kept per instance.
   std::int32_t snapshot_depth = 2;
+  // Status snapshots kept per instance (vehicle, server). A writer keeps 1, so a late subscriber
+  // gets only the newest; a reader that records every snapshot asks for more, or two snapshots
+  // that arrive between two of its takes would leave only the second.
+  std::int32_t status_depth = 1;
   // How long a RELIABLE writer may block in write() while readers are behind.
   std::chrono::milliseconds max_blocking_time{5000};
   // DDS partition ("" = the default partition). Readers and writers only match within one

@@ -14,6 +14,15 @@ constexpr std::size_t kFramesKept = 64;        // estimate positions kept per (v
 constexpr int kPollsBeforeFallback = 50;       // an LC residual waits this many polls for its estimate
 constexpr std::size_t kMaxPending = 1000;      // then the oldest waiting residuals are resolved anyway
 constexpr std::size_t kTakeBatch = 256;
+// Status snapshots kept until taken: a server publishes one a second and on every control change,
+// and the writer keeps only the newest, so a reader of depth 1 loses a snapshot whenever two
+// arrive within one poll (up to 100 ms while it waits for estimates).
+constexpr std::int32_t kStatusKept = 64;
+
+QosOptions recordingStatusQos(QosOptions qos) {
+  qos.status_depth = kStatusKept;
+  return qos;
+}
 
 }  // namespace
 
@@ -28,7 +37,7 @@ Recorder::Recorder(const Participant& participant, RecorderOptions options, Reco
       estimates_(participant, options_.qos),
       finals_(participant, options_.qos),
       residuals_(participant, options_.qos),
-      status_(participant, options_.qos) {
+      status_(participant, recordingStatusQos(options_.qos)) {
   if (options_.smoothed_window && smoothed_table_) smoothed_.emplace(participant, options_.qos);
   if (options_.diagnostics && diagnostics_table_) diagnostics_.emplace(participant, options_.qos);
 }

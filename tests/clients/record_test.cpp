@@ -202,6 +202,24 @@ TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt)
   EXPECT_EQ(fgo_tc_status, (std::vector<double>{30.0, 10.0}));
 }
 
+// The Status topic keeps one snapshot per writer; the recorder must still record every snapshot
+// that reaches it, also two published back to back between two of its takes.
+TEST_F(RecordTest, StatusSnapshotsPublishedBackToBackAreAllRecorded) {
+  auto recorder = startRecorder({}, "record");
+  constexpr int kSnapshots = 5;
+  for (int k = 0; k < kSnapshots; ++k) server_->publishStatus(kT0 + k * kSecond);
+  ASSERT_TRUE(server_->waitForAcks(10s));
+  recorder->signal(SIGTERM);
+  ASSERT_EQ(recorder->wait(20s).value_or(-1), 0) << recorder->err();
+  const Recording rec = readRecording(work_ + "/rec");
+  std::vector<GpsNanos> fgo_tc_times;
+  for (const auto& s : rec.status)
+    if (s.estimator == EstimatorKind::FgoTc) fgo_tc_times.push_back(s.time);
+  std::vector<GpsNanos> expected;
+  for (int k = 0; k < kSnapshots; ++k) expected.push_back(kT0 + k * kSecond);
+  EXPECT_EQ(fgo_tc_times, expected);
+}
+
 TEST_F(RecordTest, UnwritableOutputExitsOneAndSaysWhere) {
   const auto r = test::run(CANYON_RECORD_EXE, {"-o", "/proc/canyon-cannot-write-here", "--duration", "1"},
                            work_ + "/unwritable");

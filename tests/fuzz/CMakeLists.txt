@@ -1,0 +1,57 @@
+# Fuzz targets for every decoder of outside data (docs/reliability.md, "Fuzzing").
+# With CANYON_FUZZ (clang, scripts/fuzz) each target is a libFuzzer program canyon-fuzz-NAME built
+# with AddressSanitizer and UndefinedBehaviorSanitizer. In the ordinary build each target is
+# compiled with replay_main.cpp instead, and ctest replays its seeds and every input that once
+# crashed it (regressions/NAME/), so a fixed crash stays fixed.
+set(CANYON_FUZZ_SEED_DIR ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+
+# canyon_fuzz_target(NAME LIBRARIES... SEEDS dirs...)
+function(canyon_fuzz_target name)
+  cmake_parse_arguments(FT "" "" "LIBRARIES;SEEDS" ${ARGN})
+  foreach(lib ${FT_LIBRARIES})
+    if(NOT TARGET ${lib})
+      return()  # e.g. the DDS targets in a build without DDS
+    endif()
+  endforeach()
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  if(CANYON_FUZZ)
+    add_executable(canyon-fuzz-${name} ${name}_fuzz.cpp)
+    target_link_options(canyon-fuzz-${name} PRIVATE -fsanitize=fuzzer)
+    set(exe canyon-fuzz-${name})
+    add_dependencies(canyon-fuzzers ${exe})
+  else()
+    add_executable(canyon-fuzz-replay-${name} ${name}_fuzz.cpp replay_main.cpp)
+    set(exe canyon-fuzz-replay-${name})
+    set(inputs ${FT_SEEDS})
+    if(EXISTS ${regressions})
+      list(APPEND inputs ${regressions})
+    endif()
+    add_test(NAME fuzz.replay.${name} COMMAND ${exe} ${inputs})
+    set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS fuzz)
+  endif()
+  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${exe} PRIVATE ${FT_LIBRARIES})
+  # The seed list for scripts/fuzz: one directory a line.
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${name}.seeds CONTENT "$<JOIN:${FT_SEEDS};${regressions},\n>\n")
+endfunction()
+
+# Generated binary seeds (UBX frames, wire samples): written at build time, never checked in.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(kind ubx_decoder wire_samples)
+  add_custom_command(OUTPUT ${CANYON_FUZZ_SEED_DIR}/${kind}/.stamp
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${kind} ${CANYON_FUZZ_SEED_DIR}/${kind}
+    COMMAND ${CMAKE_COMMAND} -E touch ${CANYON_FUZZ_SEED_DIR}/${kind}/.stamp
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py
+    COMMENT "fuzz seeds: ${kind}")
+endforeach()
+add_custom_target(canyon-fuzz-seeds ALL DEPENDS ${CANYON_FUZZ_SEED_DIR}/ubx_decoder/.stamp
+                                                ${CANYON_FUZZ_SEED_DIR}/wire_samples/.stamp)
+if(CANYON_FUZZ)
+  add_custom_target(canyon-fuzzers DEPENDS canyon-fuzz-seeds)
+endif()
+
+canyon_fuzz_target(log_reader LIBRARIES canyon::solver SEEDS ${CANYON_SOURCE_DIR}/tests/data/bad_logs)
+canyon_fuzz_target(ubx_decoder LIBRARIES canyon_adapters SEEDS ${CANYON_FUZZ_SEED_DIR}/ubx_decoder)
+canyon_fuzz_target(estimator_config LIBRARIES canyon::solver SEEDS ${CANYON_SOURCE_DIR}/config/canyon.yaml)
+canyon_fuzz_target(scenario_config LIBRARIES canyon_sim SEEDS ${CANYON_SOURCE_DIR}/config/scenarios)
+canyon_fuzz_target(wire_samples LIBRARIES canyon_record SEEDS ${CANYON_FUZZ_SEED_DIR}/wire_samples)

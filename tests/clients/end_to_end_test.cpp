@@ -2,13 +2,17 @@
 // log streamed by canyon-replay, and a window change sent with canyon-ctl mid-stream. What must
 // hold: the reply carries the new window, the next Status (published after the reply) shows it,
 // and in the recording the FGO-TC estimates switch once from the old window to the new one, at an
-// epoch after those that were published before the request. Loopback config, its own domain
+// epoch after those that were published before the request, and the recorded final states are,
+// exactly, the offline runner's smoothed states with the change before that epoch (the final
+// states, unlike the real-time ones, move by metres when the change comes one epoch later).
+// Loopback config, its own domain
 // (client test domain + 1). Skips, saying why, when a program it needs is not built.
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 #include <filesystem>
 #include <optional>
@@ -16,7 +20,9 @@
 #include "child_process.h"
 #include "idl/bounded_string.h"
 #include "idl/dds.h"
+#include "solver/evaluation/offline_run.h"
 #include "solver/evaluation/recording_reader.h"
+#include "solver/log/log_reader.h"
 
 namespace canyon {
 namespace {
@@ -111,11 +117,13 @@ TEST(EndToEnd, CtlWindowChangeShowsInTheReplyTheNextStatusAndTheRecordedEstimate
   const auto replayed = replay.wait(180s);
   ASSERT_TRUE(replayed.has_value()) << "canyon-replay did not finish";
   EXPECT_EQ(*replayed, 0) << replay.err();
-  std::this_thread::sleep_for(1s);  // the last epoch's outputs reach the recorder
-  recorder.signal(SIGTERM);
-  ASSERT_EQ(recorder.wait(30s).value_or(-1), 0) << recorder.err();
+  // The server first: at its stop it publishes the final states of its open windows (and waits
+  // for the recorder's readers to acknowledge them).
   server.signal(SIGTERM);
   EXPECT_EQ(server.wait(60s).value_or(-1), 0) << server.err();
+  std::this_thread::sleep_for(1s);  // the last outputs reach the recorder
+  recorder.signal(SIGTERM);
+  ASSERT_EQ(recorder.wait(30s).value_or(-1), 0) << recorder.err();
 
   // Recorded FGO-TC estimates: the old window up to the epochs seen before the request, then the
   // new one from a single switch on, to the end.
@@ -143,6 +151,39 @@ TEST(EndToEnd, CtlWindowChangeShowsInTheReplyTheNextStatusAndTheRecordedEstimate
   for (const auto& s : rec.status)
     if (s.estimator == EstimatorKind::FgoTc && s.window_s == kNewWindow) status_shows_it = true;
   EXPECT_TRUE(status_shows_it) << "status.csv never shows the new window";
+
+  // The recorded final states against the offline runner with the change before the switch epoch.
+  const Log log = readLogFile(work + "/sim.log");
+  ASSERT_TRUE(log.issues.empty()) << describe(log.issues.front());
+  int epochs_before = 0;
+  for (const LogRecord& r : log.records)
+    if (recordKind(r) == RecordKind::Gnss && recordTime(r) < *switched_at) ++epochs_before;
+  auto offlineWithChangeBefore = [&](int epoch) {
+    EstimatorOptions options;
+    options.smoother.window_s = kOldWindow;
+    OfflineRunOptions run;
+    run.estimators = {EstimatorKind::FgoTc};
+    run.window_changes = {{epoch, kNewWindow}};
+    return runOffline(log.records, options, run).runs[0].smoothed;
+  };
+  const std::vector<StateEstimate> smoothed = offlineWithChangeBefore(epochs_before);
+  std::vector<const RecordedEstimate*> finals;
+  for (const auto& e : rec.estimates)
+    if (e.estimator == EstimatorKind::FgoTc && e.kind == EstimateRowKind::Final && e.vehicle_id == vehicle)
+      finals.push_back(&e);
+  std::sort(finals.begin(), finals.end(), [](auto* a, auto* b) { return a->time < b->time; });
+  ASSERT_EQ(finals.size(), smoothed.size()) << "one final state per epoch";
+  for (std::size_t i = 0; i < finals.size(); ++i) {
+    ASSERT_EQ(finals[i]->time, smoothed[i].time) << "state " << i;
+    ASSERT_TRUE(finals[i]->position == smoothed[i].state.head<3>()) << "state " << i << " at " << finals[i]->time;
+    ASSERT_TRUE(finals[i]->velocity && *finals[i]->velocity == smoothed[i].state.segment<3>(3)) << "state " << i;
+  }
+  double shift = 0;  // how far the same change one epoch later moves them
+  const std::vector<StateEstimate> later = offlineWithChangeBefore(epochs_before + 1);
+  for (std::size_t i = 0; i < later.size() && i < smoothed.size(); ++i)
+    shift = std::max(shift, (later[i].state.head<3>() - smoothed[i].state.head<3>()).norm());
+  std::printf("fgo-tc final states: the change one epoch later would move them by %.3f m\n", shift);
+  EXPECT_GT(shift, 1.0) << "a change one epoch later would move the final states by only " << shift << " m";
 #endif
 }
 

@@ -9,7 +9,7 @@
 if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGET canyon_client_common)
   find_package(Threads REQUIRED)
 
-  add_library(canyon_integration_support STATIC support/simulated_drive.cpp)
+  add_library(canyon_integration_support STATIC support/simulated_drive.cpp support/smoothed_states.cpp)
   target_include_directories(canyon_integration_support PUBLIC ${CANYON_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(canyon_integration_support PUBLIC canyon_sim canyon::solver)
 

@@ -1,25 +1,25 @@
 // VehicleSession fed a simulated log gives, for every estimator and epoch, bit for bit the offline
 // runner's estimates: it hands the estimators the same calls in the same order (all IMU at or
 // before t, then the epoch at t), whatever order the samples arrived in. Also: a window change
-// applied between epochs equals the offline runner's window_changes at the same epoch.
+// applied between epochs equals the offline runner's window_changes at the same epoch, in the
+// real-time estimates and in the final state of every epoch.
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <cstdio>
 #include <map>
 #include <random>
 
 #include "server/vehicle_session.h"
 #include "solver/evaluation/offline_run.h"
 #include "support/simulated_drive.h"
+#include "support/smoothed_states.h"
 
 namespace canyon {
 namespace {
 
 using namespace std::chrono_literals;
 
-bool bitwiseEqual(const VecX& a, const VecX& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
+using test::sameBits;
 
 // One sample as it reaches the session: which record, with which seq.
 struct Arrival {
@@ -27,15 +27,24 @@ struct Arrival {
   std::uint64_t seq;
 };
 
-// Feeds the arrivals, one per simulated millisecond of wall time, and flushes at the end.
-std::map<EstimatorKind, std::vector<StateEstimate>> runSession(VehicleSession& session,
-                                                               const std::vector<Arrival>& arrivals,
-                                                               const std::function<void(std::size_t)>& before = {}) {
-  std::map<EstimatorKind, std::vector<StateEstimate>> out;
+using PerEstimator = std::map<EstimatorKind, std::vector<StateEstimate>>;
+
+struct SessionRun {
+  PerEstimator realtime;  // newest state of every accepted epoch
+  PerEstimator final;     // factor graphs: states as they left the window, then those held at the end
+};
+
+// Feeds the arrivals, one per simulated millisecond of wall time, flushes at the end and finishes.
+SessionRun runSession(VehicleSession& session, const std::vector<Arrival>& arrivals,
+                      const std::function<void(std::size_t)>& before = {}) {
+  SessionRun out;
   auto collect = [&](const SessionStep& step) {
     for (const EpochOutcome& e : step.epochs)
-      for (const EstimatorOutcome& o : e.estimators)
-        if (o.result.accepted) out[o.kind].push_back(o.result.newest);
+      for (const EstimatorOutcome& o : e.estimators) {
+        if (o.result.accepted) out.realtime[o.kind].push_back(o.result.newest);
+        auto& final = out.final[o.kind];
+        final.insert(final.end(), o.result.departed.begin(), o.result.departed.end());
+      }
     EXPECT_TRUE(step.imu_rejections.empty());
   };
   WallClock::time_point now = WallClock::now();
@@ -51,6 +60,10 @@ std::map<EstimatorKind, std::vector<StateEstimate>> runSession(VehicleSession& s
     collect(session.step(now, false, false));
   }
   collect(session.step(now, true, true));
+  for (const RetiredWindow& w : session.finish()) {
+    auto& final = out.final[w.kind];
+    final.insert(final.end(), w.states.begin(), w.states.end());
+  }
   return out;
 }
 
@@ -61,17 +74,20 @@ std::vector<Arrival> inLogOrder(const std::vector<LogRecord>& records) {
   return out;
 }
 
-void expectBitwiseEqual(const std::map<EstimatorKind, std::vector<StateEstimate>>& server, const OfflineRun& offline) {
+void expectBitwiseEqual(const std::vector<StateEstimate>& got, const std::vector<StateEstimate>& offline) {
+  ASSERT_EQ(got.size(), offline.size());
+  ASSERT_GT(got.size(), 100u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].time, offline[i].time) << "epoch " << i;
+    ASSERT_TRUE(sameBits(got[i].state, offline[i].state)) << "epoch " << i;
+  }
+}
+
+void expectBitwiseEqual(const PerEstimator& server, const OfflineRun& offline) {
   for (const EstimatorRun& run : offline.runs) {
     SCOPED_TRACE(std::string(estimatorName(run.kind)));
     ASSERT_TRUE(server.count(run.kind));
-    const std::vector<StateEstimate>& got = server.at(run.kind);
-    ASSERT_EQ(got.size(), run.realtime.size());
-    ASSERT_GT(got.size(), 100u);
-    for (std::size_t i = 0; i < got.size(); ++i) {
-      ASSERT_EQ(got[i].time, run.realtime[i].time);
-      ASSERT_TRUE(bitwiseEqual(got[i].state, run.realtime[i].state)) << "epoch " << i;
-    }
+    expectBitwiseEqual(server.at(run.kind), run.realtime);
   }
 }
 
@@ -86,7 +102,7 @@ TEST(SessionMatchesOffline, InLogOrderEveryEstimatorAndEpochIsBitForBitTheOfflin
   SessionOptions options = sessionOptions(30);
   VehicleSession session("car", options);
   const auto server = runSession(session, inLogOrder(records));
-  expectBitwiseEqual(server, runOffline(records, options.estimator, OfflineRunOptions{}));
+  expectBitwiseEqual(server.realtime, runOffline(records, options.estimator, OfflineRunOptions{}));
 }
 
 TEST(SessionMatchesOffline, EpochsAheadOfTheirImuAndSwappedImuGiveTheSameResults) {
@@ -110,7 +126,7 @@ TEST(SessionMatchesOffline, EpochsAheadOfTheirImuAndSwappedImuGiveTheSameResults
   options.alignment.reorder_window_s = 0.05;
   VehicleSession session("car", options);
   const auto server = runSession(session, arrivals);
-  expectBitwiseEqual(server, runOffline(records, options.estimator, OfflineRunOptions{}));
+  expectBitwiseEqual(server.realtime, runOffline(records, options.estimator, OfflineRunOptions{}));
 }
 
 TEST(SessionMatchesOffline, WindowChangeBetweenEpochsEqualsTheOfflineChangeAtThatEpoch) {
@@ -129,15 +145,22 @@ TEST(SessionMatchesOffline, WindowChangeBetweenEpochsEqualsTheOfflineChangeAtTha
       EXPECT_EQ(out.window_s, 5.0);
     }
   });
-  OfflineRunOptions changed;
-  changed.estimators = {EstimatorKind::FgoTc};
-  changed.window_changes = {{60, 5.0}};
-  expectBitwiseEqual(server, runOffline(records, options.estimator, changed));
-  OfflineRunOptions unchanged;
-  unchanged.estimators = {EstimatorKind::FgoTc};
-  const OfflineRun without = runOffline(records, options.estimator, unchanged);
-  EXPECT_FALSE(bitwiseEqual(server.at(EstimatorKind::FgoTc).back().state, without.runs[0].realtime.back().state))
-      << "the change must have had an effect";
+  auto offlineWithChange = [&](std::vector<WindowChange> changes) {
+    OfflineRunOptions run;
+    run.estimators = {EstimatorKind::FgoTc};
+    run.window_changes = std::move(changes);
+    return runOffline(records, options.estimator, run).runs[0];
+  };
+  const EstimatorRun changed = offlineWithChange({{60, 5.0}});
+  expectBitwiseEqual(server.realtime.at(EstimatorKind::FgoTc), changed.realtime);
+  expectBitwiseEqual(server.final.at(EstimatorKind::FgoTc), changed.smoothed);
+  // The final states tell the epoch of the change apart (the real-time estimates barely do):
+  // one epoch later moves them by about 1 m, no change at all by about 12 m.
+  const double late_shift = test::largestPositionShift(changed.smoothed, offlineWithChange({{61, 5.0}}).smoothed);
+  const double none_shift = test::largestPositionShift(changed.smoothed, offlineWithChange({}).smoothed);
+  EXPECT_GT(late_shift, 0.5) << "a change one epoch later moves the final states by only " << late_shift << " m";
+  EXPECT_GT(none_shift, 5.0) << "the change moves the final states by only " << none_shift << " m";
+  std::printf("final states moved by %.3f m (change one epoch later), %.3f m (no change)\n", late_shift, none_shift);
 }
 
 }  // namespace

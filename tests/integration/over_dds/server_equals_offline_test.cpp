@@ -2,27 +2,26 @@
 // estimate at every epoch is bit for bit the offline runner's (the server makes the same estimator
 // calls in the same order, and the wire carries doubles unchanged), and so is every state that
 // leaves the window. A window change sent mid-stream is acknowledged with the window in force and
-// the following epochs equal the offline result with the same change at the same epoch.
+// the following epochs, and the final state of every epoch, equal the offline result with the same
+// change at the same epoch (the final states move by metres when the change comes one epoch later).
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <cstdio>
 #include <map>
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
 #include "server/estimator_codes.h"
+#include "final_states.h"
 #include "server_fixture.h"
 #include "solver/evaluation/offline_run.h"
 #include "support/simulated_drive.h"
+#include "support/smoothed_states.h"
 
 namespace canyon::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-bool sameBits(const VecX& a, const VecX& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
 
 std::size_t totalRealtime(const OfflineRun& run) {
   std::size_t n = 0;
@@ -77,18 +76,8 @@ TEST_F(ServerEqualsOffline, EveryEstimatorAndEpochIsBitForBitTheOfflineRunners) 
   // States that left the 30 s window: their final values are the offline runner's.
   const auto departed = collect<canyon_v1_FinalState>(
       finals, [](const auto& got) { return got.size() >= 2 * 90; }, 10s);
-  std::map<std::uint8_t, std::vector<canyon_v1_FinalState>> final_by;
-  for (const auto& f : departed) final_by[f.estimator].push_back(f);
-  for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc}) {
-    const EstimatorRun& run = *offline.find(kind);
-    auto& got = final_by[wireEstimatorCode(kind)];
-    std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.seq < b.seq; });
-    ASSERT_GE(got.size(), 90u) << estimatorName(kind);
-    for (std::size_t i = 0; i < got.size(); ++i) {
-      ASSERT_EQ(got[i].time_ns, run.smoothed[i].time);
-      for (int k = 0; k < 3; ++k) ASSERT_EQ(got[i].state.position[k], run.smoothed[i].state(k)) << i;
-    }
-  }
+  for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc})
+    EXPECT_GE(expectFinalStatesMatchSmoothed(departed, *offline.find(kind)), 90u) << estimatorName(kind);
   stopServer();
 }
 
@@ -117,7 +106,8 @@ TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOffli
 
   startServer({"--window", "30"});
   Reader<canyon_v1_Estimate> estimates(participant(), qos());
-  ASSERT_TRUE(estimates.waitForMatch(20s));
+  Reader<canyon_v1_FinalState> finals(participant(), qos());
+  ASSERT_TRUE(estimates.waitForMatch(20s) && finals.waitForMatch(20s));
   ControlClient control(participant(), qos());
   ASSERT_TRUE(control.waitForServer(20s));
   LogStreamer streamer(participant(), qos(), streamOptions("car-window"));
@@ -156,7 +146,30 @@ TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOffli
         EXPECT_EQ(per.at(run.kind).front().window_s, 30.0);
       }
     }
+  // Every epoch's final state (those that left the window, then those held at the stop).
+  const std::size_t expected_finals =
+      offline_tc.find(EstimatorKind::FgoTc)->smoothed.size() + offline_lc.find(EstimatorKind::FgoLc)->smoothed.size();
+  auto departed = collect<canyon_v1_FinalState>(finals, [](const auto&) { return false; }, 1s);
   stopServer();
+  const auto rest = collect<canyon_v1_FinalState>(
+      finals, [&](const auto& more) { return departed.size() + more.size() >= expected_finals; }, 20s);
+  departed.insert(departed.end(), rest.begin(), rest.end());
+  for (const OfflineRun* offline : {&offline_tc, &offline_lc})
+    for (const EstimatorRun& run : offline->runs) {
+      if (isFactorGraph(run.kind)) {
+        EXPECT_EQ(expectFinalStatesMatchSmoothed(departed, run), run.smoothed.size()) << estimatorName(run.kind);
+      }
+    }
+  // The change had an effect the final states show, far beyond rounding: against no change, and
+  // against the same change one epoch later (which the real-time estimates hardly tell apart).
+  const auto& changed = offline_tc.find(EstimatorKind::FgoTc)->smoothed;
+  tc.window_changes = {{pseudorange_before + 1, 10.0}};
+  const double late_shift = largestPositionShift(changed, runOffline(records, options, tc).find(EstimatorKind::FgoTc)->smoothed);
+  tc.window_changes = {};
+  const double none_shift = largestPositionShift(changed, runOffline(records, options, tc).find(EstimatorKind::FgoTc)->smoothed);
+  std::printf("fgo-tc final states moved by %.3f m (change one epoch later), %.3f m (no change)\n", late_shift, none_shift);
+  EXPECT_GT(late_shift, 0.05) << "a change one epoch later moves the final states by only " << late_shift << " m";
+  EXPECT_GT(none_shift, 1.0) << "the change moves the final states by only " << none_shift << " m";
 }
 
 }  // namespace

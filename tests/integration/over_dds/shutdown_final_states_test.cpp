@@ -4,10 +4,7 @@
 // smoothed estimates (departed states, then the states held at the end of the log).
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <map>
-
-#include "server/estimator_codes.h"
+#include "final_states.h"
 #include "server_fixture.h"
 #include "solver/evaluation/offline_run.h"
 #include "support/simulated_drive.h"
@@ -46,22 +43,11 @@ TEST_F(ShutdownFinalStates, EveryEpochGetsExactlyOneFinalStateEqualToTheOfflineS
   EXPECT_EQ(got.size(), expected);
   EXPECT_NE(serverLog().find("final states of open windows published"), std::string::npos);
 
-  std::map<std::uint8_t, std::vector<canyon_v1_FinalState>> by;
-  for (const auto& f : got) by[f.estimator].push_back(f);
   for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc}) {
-    SCOPED_TRACE(std::string(estimatorName(kind)));
     const EstimatorRun& run = *offline.find(kind);
-    auto& mine = by[wireEstimatorCode(kind)];
-    std::sort(mine.begin(), mine.end(), [](const auto& a, const auto& b) { return a.seq < b.seq; });
     // One per epoch the estimator used, none twice.
-    ASSERT_EQ(mine.size(), run.realtime.size());
-    ASSERT_EQ(mine.size(), run.smoothed.size());
-    for (std::size_t i = 0; i < mine.size(); ++i) {
-      ASSERT_EQ(mine[i].time_ns, run.realtime[i].time) << i;
-      ASSERT_EQ(mine[i].time_ns, run.smoothed[i].time) << i;
-      const VecX x = stateOf(mine[i].state, couplingOf(kind));
-      ASSERT_EQ(std::memcmp(x.data(), run.smoothed[i].state.data(), sizeof(double) * x.size()), 0) << "state " << i;
-    }
+    ASSERT_EQ(run.smoothed.size(), run.realtime.size());
+    EXPECT_EQ(expectFinalStatesMatchSmoothed(got, run), run.smoothed.size()) << estimatorName(kind);
   }
 }
 

@@ -1,11 +1,15 @@
 // What must hold on the bundled urban-canyon scenario (config/scenarios/urban_canyon.yaml) with
 // the paper's defaults (config/canyon.yaml). The simulator's error model was fixed before any
-// estimator ran; the figures these tests print are the ones docs/results.md reports.
+// estimator ran; the figures these tests print are the ones docs/results.md reports. The
+// simulator is seeded and byte-identical per seed, so each documented figure is held to a band
+// of a few per cent: an estimator that got markedly worse (or better: then the documentation is
+// stale) fails, where orderings with slack would let it through.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "clients/sim/scenario_yaml.h"
 #include "clients/sim/simulator.h"
@@ -34,6 +38,29 @@ double meanError(const OfflineRun& run, EstimatorKind k, EstimateKind which) {
   return c.stats.mean;
 }
 
+// A figure docs/results.md reports, within 3 % of it.
+void expectDocumented(double value, double documented, const std::string& what) {
+  char text[64];
+  std::snprintf(text, sizeof text, " (docs/results.md: %g)", documented);
+  EXPECT_NEAR(value, documented, 0.03 * documented) << what << text;
+}
+
+// Mean 2D real-time error of each run over the epochs both have (by time).
+std::pair<double, double> meansOnCommonEpochs(const OfflineRun& run, EstimatorKind a, EstimatorKind b, int* common) {
+  std::map<GpsNanos, double> of_a;
+  for (const EpochError& e : horizontalErrors(positionsOf(run.find(a)->realtime), run.truth)) of_a[e.time] = e.horizontal;
+  double sum_a = 0, sum_b = 0;
+  *common = 0;
+  for (const EpochError& e : horizontalErrors(positionsOf(run.find(b)->realtime), run.truth)) {
+    const auto it = of_a.find(e.time);
+    if (it == of_a.end()) continue;
+    sum_a += it->second;
+    sum_b += e.horizontal;
+    ++*common;
+  }
+  return {sum_a / std::max(*common, 1), sum_b / std::max(*common, 1)};
+}
+
 TEST(BundledScenario, BatchSmoothedFgoTcIsMoreAccurateThanEkfTc) {
   OfflineRunOptions o;
   o.estimators = {EstimatorKind::EkfLc, EstimatorKind::EkfTc, EstimatorKind::FgoTc};
@@ -44,7 +71,10 @@ TEST(BundledScenario, BatchSmoothedFgoTcIsMoreAccurateThanEkfTc) {
   const double fgo_tc = meanError(run, EstimatorKind::FgoTc, EstimateKind::Smoothed);
   std::printf("bundled scenario 2D mean: ekf-lc %.2f m, ekf-tc %.2f m, fgo-tc batch smoothed %.2f m "
               "(fgo-tc / ekf-tc = %.2f)\n", ekf_lc, ekf_tc, fgo_tc, fgo_tc / ekf_tc);
-  EXPECT_LT(fgo_tc, ekf_tc);
+  expectDocumented(ekf_lc, 17.35, "ekf-lc real-time mean");
+  expectDocumented(ekf_tc, 17.50, "ekf-tc real-time mean");
+  expectDocumented(fgo_tc, 11.64, "fgo-tc batch smoothed mean");
+  expectDocumented(fgo_tc / ekf_tc, 0.665, "fgo-tc batch smoothed / ekf-tc");
 }
 
 TEST(BundledScenario, FgoTcWindowSweepDoesNotGetWorseFromOneSecondToBatch) {
@@ -58,9 +88,13 @@ TEST(BundledScenario, FgoTcWindowSweepDoesNotGetWorseFromOneSecondToBatch) {
     smoothed.push_back(meanError(run, EstimatorKind::FgoTc, EstimateKind::Smoothed));
     std::printf("fgo-tc window %s: smoothed 2D mean %.2f m\n", windowLabel(w).c_str(), smoothed.back());
   }
+  const double documented[] = {15.78, 12.48, 11.89, 11.64, 11.64};
+  for (size_t i = 0; i < smoothed.size(); ++i)
+    expectDocumented(smoothed[i], documented[i], "fgo-tc smoothed mean, window " + windowLabel(windows[i]));
   for (size_t i = 1; i < smoothed.size(); ++i)
-    EXPECT_LE(smoothed[i], smoothed[i - 1] * 1.01) << "window " << windowLabel(windows[i]);
-  EXPECT_LT(smoothed.back(), smoothed.front());
+    EXPECT_LE(smoothed[i], smoothed[i - 1]) << "window " << windowLabel(windows[i]);
+  // 30 s holds nearly all the smoothing gain of the batch.
+  EXPECT_NEAR(smoothed[3], smoothed[4], 0.005 * smoothed[4]) << "30 s against batch";
 }
 
 TEST(ScenarioWithoutNlos, TightCouplingIsMoreAccurateThanLooseCoupling) {
@@ -72,10 +106,19 @@ TEST(ScenarioWithoutNlos, TightCouplingIsMoreAccurateThanLooseCoupling) {
   const OfflineRun run = runOffline(simulate(s).records, defaults(), o);
   const ComparisonColumn lc = evaluateRun(*run.find(EstimatorKind::EkfLc), run.truth, EstimateKind::RealTime);
   const ComparisonColumn tc = evaluateRun(*run.find(EstimatorKind::EkfTc), run.truth, EstimateKind::RealTime);
-  std::printf("without NLOS: ekf-lc %.2f m over %d epochs, ekf-tc %.2f m over %d epochs\n", lc.stats.mean,
-              lc.stats.count, tc.stats.mean, tc.stats.count);
-  EXPECT_LT(tc.stats.mean, lc.stats.mean);
-  EXPECT_GT(tc.stats.count, lc.stats.count);  // TC keeps estimating where SPP has too few satellites
+  int common = 0;
+  const auto [lc_common, tc_common] = meansOnCommonEpochs(run, EstimatorKind::EkfLc, EstimatorKind::EkfTc, &common);
+  std::printf("without NLOS: ekf-lc %.2f m over %d epochs, ekf-tc %.2f m over %d epochs; on the %d epochs both "
+              "have: ekf-lc %.2f m, ekf-tc %.2f m\n",
+              lc.stats.mean, lc.stats.count, tc.stats.mean, tc.stats.count, common, lc_common, tc_common);
+  expectDocumented(lc.stats.mean, 5.50, "ekf-lc mean without NLOS");
+  expectDocumented(tc.stats.mean, 3.77, "ekf-tc mean without NLOS");
+  EXPECT_EQ(lc.stats.count, 182);
+  EXPECT_EQ(tc.stats.count, 301);  // TC keeps estimating where SPP has too few satellites
+  ASSERT_EQ(common, lc.stats.count) << "every epoch of LC has a TC estimate";
+  // Like for like: on the same epochs, TC is clearly below LC.
+  expectDocumented(tc_common, 3.50, "ekf-tc mean without NLOS on the epochs ekf-lc has");
+  EXPECT_LT(tc_common, 0.9 * lc_common);
 }
 
 }  // namespace

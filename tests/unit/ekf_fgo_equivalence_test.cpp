@@ -3,6 +3,7 @@
 // EKF's prediction is the EKF, epoch by epoch. This pins EKF and FGO to one model.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 
 #include "clients/sim/scenario_yaml.h"
@@ -38,16 +39,22 @@ void expectFgoEqualsEkf(EstimatorKind ekf, EstimatorKind fgo) {
   const EstimatorRun& b = *run.find(fgo);
   ASSERT_GT(a.realtime.size(), 100u);
   ASSERT_EQ(a.realtime.size(), b.realtime.size());
+  // Absolute tolerances: a relative one on ECEF coordinates (6.4e6 m) would allow metres. The
+  // observed differences are below 1e-7 (LC: 3e-9 m; TC: 5e-8, in a clock bias).
+  constexpr double kTolerance = 1e-6;
   double worst = 0;
+  int worst_component = -1;
   for (size_t k = 0; k < a.realtime.size(); ++k) {
     ASSERT_EQ(a.realtime[k].time, b.realtime[k].time);
     const VecX& x = a.realtime[k].state;
     const VecX& y = b.realtime[k].state;
+    ASSERT_EQ(x.size(), y.size());
     for (int i = 0; i < x.size(); ++i) {
-      // 1e-6 relative, with an absolute floor of 1e-6 for components near zero (biases, drift).
-      const double tol = 1e-6 * std::max(1.0, std::abs(x(i)));
-      ASSERT_NEAR(x(i), y(i), tol) << estimatorName(ekf) << " epoch " << k << " component " << i;
-      worst = std::max(worst, std::abs(x(i) - y(i)) / std::max(1.0, std::abs(x(i))));
+      ASSERT_NEAR(x(i), y(i), kTolerance) << estimatorName(ekf) << " epoch " << k << " component " << i;
+      if (std::abs(x(i) - y(i)) > worst) {
+        worst = std::abs(x(i) - y(i));
+        worst_component = i;
+      }
     }
     const Mat3& pa = a.realtime[k].position_covariance;
     const Mat3& pb = b.realtime[k].position_covariance;
@@ -55,7 +62,12 @@ void expectFgoEqualsEkf(EstimatorKind ekf, EstimatorKind fgo) {
     // pseudorange Jacobians differ by (update / range), a few 1e-6 in the first epochs.
     ASSERT_LT((pa - pb).norm(), 1e-4 * pa.norm()) << "position covariance, epoch " << k;
   }
-  ::testing::Test::RecordProperty("worst_relative_difference", std::to_string(worst));
+  std::printf("%s = %s: largest difference %g (component %d) of the %g allowed, over %zu epochs\n",
+              std::string(estimatorName(fgo)).c_str(), std::string(estimatorName(ekf)).c_str(), worst,
+              worst_component, kTolerance, a.realtime.size());
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", worst);
+  ::testing::Test::RecordProperty("worst_difference", text);
 }
 
 TEST(EkfLikeEstimator, FgoLcWithOneSecondWindowAndOneIterationEqualsEkfLc) {
@@ -72,18 +84,28 @@ TEST(EkfLikeEstimator, LinearLooselyCoupledFilterEstimateDoesNotDependOnWindow) 
   EstimatorOptions options;
   options.smoother.levenberg_marquardt = false;  // Gauss-Newton solves a linear problem in one step
   options.smoother.max_iterations = 2;
-  OfflineRunOptions w5;
-  w5.estimators = {EstimatorKind::FgoLc};
-  w5.window_s = 5.0;
   OfflineRunOptions ekf;
   ekf.estimators = {EstimatorKind::EkfLc};
   const auto& records = shortCanyonDrive().records;
-  const OfflineRun a = runOffline(records, options, w5);
-  const OfflineRun b = runOffline(records, options, ekf);
-  ASSERT_EQ(a.runs[0].realtime.size(), b.runs[0].realtime.size());
-  for (size_t k = 0; k < a.runs[0].realtime.size(); ++k)
-    ASSERT_LT((a.runs[0].realtime[k].state.head<3>() - b.runs[0].realtime[k].state.head<3>()).norm(), 1e-6)
-        << "epoch " << k;
+  const std::vector<StateEstimate> filter = runOffline(records, options, ekf).runs[0].realtime;
+  ASSERT_GT(filter.size(), 100u);
+  for (double window : {1.0, 5.0, 30.0, std::numeric_limits<double>::infinity()}) {
+    SCOPED_TRACE("window " + std::to_string(window));
+    OfflineRunOptions fgo;
+    fgo.estimators = {EstimatorKind::FgoLc};
+    fgo.window_s = window;
+    const std::vector<StateEstimate> newest = runOffline(records, options, fgo).runs[0].realtime;
+    ASSERT_EQ(newest.size(), filter.size());
+    double worst = 0;
+    for (size_t k = 0; k < newest.size(); ++k) {
+      ASSERT_EQ(newest[k].time, filter[k].time);
+      const double d = (newest[k].state.head<3>() - filter[k].state.head<3>()).norm();
+      ASSERT_LT(d, 1e-6) << "epoch " << k;
+      worst = std::max(worst, d);
+    }
+    std::printf("fgo-lc window %g s = ekf-lc: largest position difference %g m over %zu epochs\n", window, worst,
+                newest.size());
+  }
 }
 
 }  // namespace

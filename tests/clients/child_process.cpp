@@ -16,7 +16,6 @@
 extern char** environ;
 
 namespace canyon::test {
-namespace {
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -24,6 +23,8 @@ std::string readFile(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+namespace {
 
 int decodeStatus(int raw) {
   if (WIFEXITED(raw)) return WEXITSTATUS(raw);

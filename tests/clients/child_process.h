@@ -42,6 +42,8 @@ RunResult run(const std::string& program, const std::vector<std::string>& args, 
 
 // A fresh, empty directory under the build's test work directory.
 std::string freshDirectory(const std::string& name);
+// The whole file ("" when it cannot be read).
+std::string readFile(const std::string& path);
 // $CANYON_CLIENT_TEST_DOMAIN or 71.
 int clientTestDomain();
 

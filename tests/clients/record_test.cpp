@@ -152,19 +152,47 @@ TEST_F(RecordTest, RestartWithAppendContinuesWithoutDuplicatesAndWithoutItIsRefu
 }
 
 TEST_F(RecordTest, KilledRecorderLeavesAReadableRecordingOfWholeRows) {
+  constexpr int kEpochs = 20;
   auto recorder = startRecorder({}, "record");
-  publishEpochs(1, 20);
+  publishEpochs(1, kEpochs);
   ASSERT_TRUE(server_->waitForAcks(10s));
+  // Every row is flushed as it is written: wait (bounded) until all epochs are on disk.
+  const std::string estimates_csv = work_ + "/rec/estimates.csv";
+  auto allOnDisk = [&] {
+    try {
+      auto n = countByEstimator(readRecording(work_ + "/rec").estimates, EstimateRowKind::RealTime);
+      for (EstimatorKind k : kAllEstimators)
+        if (n[k] < kEpochs) return false;
+      return true;
+    } catch (const std::exception&) {
+      return false;  // a row being written
+    }
+  };
+  for (int i = 0; i < 100 && !allOnDisk(); ++i) std::this_thread::sleep_for(100ms);
+  const std::string before_kill = test::readFile(estimates_csv);
   recorder->signal(SIGKILL);
   ASSERT_TRUE(recorder->wait(10s).has_value());
+  Recording rec;
   try {
-    readRecording(work_ + "/rec");
+    rec = readRecording(work_ + "/rec");
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "the killed recorder left an unreadable recording: " << e.what();
+    FAIL() << "the killed recorder left an unreadable recording: " << e.what();
+  }
+  // The rows flushed before the kill are all there, and they are the published epochs in order.
+  EXPECT_EQ(test::readFile(estimates_csv).compare(0, before_kill.size(), before_kill), 0) << "rows changed by the kill";
+  std::map<EstimatorKind, std::vector<GpsNanos>> times;
+  for (const auto& e : rec.estimates)
+    if (e.kind == EstimateRowKind::RealTime) times[e.estimator].push_back(e.time);
+  for (EstimatorKind k : kAllEstimators) {
+    std::vector<GpsNanos> published;
+    for (int epoch = 1; epoch <= kEpochs; ++epoch) published.push_back(kT0 + epoch * kSecond);
+    EXPECT_EQ(times[k], published) << estimatorName(k);
   }
   auto again = startRecorder({"--append"}, "again");
   again->signal(SIGTERM);
   EXPECT_EQ(again->wait(20s).value_or(-1), 0) << again->err();
+  EXPECT_EQ(test::readFile(estimates_csv).compare(0, before_kill.size(), before_kill), 0)
+      << "rows changed by the appending recorder";
 }
 
 TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt) {

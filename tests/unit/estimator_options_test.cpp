@@ -2,22 +2,111 @@
 
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
 
 namespace canyon {
 namespace {
 
+// Every option the YAML config sets: its key, another valid value, and the field it sets (as a
+// number). One list drives the checks below, so a new option is compared once it is listed, and
+// the bundled config cannot hold a key the list lacks.
+struct Option {
+  std::string key;        // dotted YAML path
+  std::string other;      // a valid value that differs from the default
+  std::function<double(const EstimatorOptions&)> field;
+};
+
+const std::vector<Option>& everyOption() {
+  using O = const EstimatorOptions&;
+  static const std::vector<Option> list = {
+      {"use_imu", "false", [](O o) { return o.use_imu; }},
+      {"retention_s", "300", [](O o) { return o.retention_s; }},
+      {"process.position_sigma", "0.7", [](O o) { return o.process.position_sigma; }},
+      {"process.accel_bias_sigma", "0.7", [](O o) { return o.process.accel_bias_sigma; }},
+      {"process.ins_velocity_sigma", "0.7", [](O o) { return o.process.ins_velocity_sigma; }},
+      {"process.no_imu_velocity_sigma", "0.7", [](O o) { return o.process.no_imu_velocity_sigma; }},
+      {"process.clock_sigma", "0.7", [](O o) { return o.process.clock_sigma; }},
+      {"process.clock_drift_sigma", "0.7", [](O o) { return o.process.clock_drift_sigma; }},
+      {"initial.position_sigma", "7", [](O o) { return o.initial.position_sigma; }},
+      {"initial.velocity_sigma", "7", [](O o) { return o.initial.velocity_sigma; }},
+      {"initial.accel_bias_sigma", "7", [](O o) { return o.initial.accel_bias_sigma; }},
+      {"initial.clock_sigma", "7", [](O o) { return o.initial.clock_sigma; }},
+      {"initial.absent_clock_sigma", "7", [](O o) { return o.initial.absent_clock_sigma; }},
+      {"initial.clock_drift_sigma", "7", [](O o) { return o.initial.clock_drift_sigma; }},
+      {"gnss.s_uere", "7", [](O o) { return o.gnss.s_uere; }},
+      {"gnss.use_fix_covariance", "true", [](O o) { return o.gnss.use_fix_covariance; }},
+      {"gnss.min_elevation_deg", "10", [](O o) { return o.gnss.min_elevation; }},
+      {"gnss.pseudorange_loss.kind", "huber", [](O o) { return static_cast<int>(o.gnss.pseudorange_loss.kind); }},
+      {"gnss.pseudorange_loss.scale", "2", [](O o) { return o.gnss.pseudorange_loss.scale; }},
+      {"gnss.fix_loss.kind", "cauchy", [](O o) { return static_cast<int>(o.gnss.fix_loss.kind); }},
+      {"gnss.fix_loss.scale", "2", [](O o) { return o.gnss.fix_loss.scale; }},
+      {"gnss.weighting.enabled", "false", [](O o) { return o.gnss.pseudorange.enabled; }},
+      {"gnss.weighting.sigma0", "2", [](O o) { return o.gnss.pseudorange.sigma0; }},
+      {"gnss.weighting.T", "40", [](O o) { return o.gnss.pseudorange.threshold_T; }},
+      {"gnss.weighting.F", "12", [](O o) { return o.gnss.pseudorange.F; }},
+      {"gnss.weighting.A", "31", [](O o) { return o.gnss.pseudorange.A; }},
+      {"gnss.weighting.a", "30", [](O o) { return o.gnss.pseudorange.a; }},
+      {"gnss.weighting.min_elevation_deg", "10", [](O o) { return o.gnss.pseudorange.min_elevation; }},
+      {"imu.max_gap_s", "0.2", [](O o) { return o.imu.max_gap_s; }},
+      {"smoother.window", "30", [](O o) { return o.smoother.window_s; }},
+      {"smoother.max_iterations", "3", [](O o) { return o.smoother.max_iterations; }},
+      {"smoother.levenberg_marquardt", "false", [](O o) { return o.smoother.levenberg_marquardt; }},
+      {"smoother.initial_lambda", "1e-3", [](O o) { return o.smoother.initial_lambda; }},
+      {"smoother.step_tolerance", "1e-3", [](O o) { return o.smoother.step_tolerance; }},
+      {"smoother.linear_solver", "qr", [](O o) { return static_cast<int>(o.smoother.linear_solver); }},
+      {"smoother.backend", "reference", [](O o) { return static_cast<int>(o.smoother.backend); }},
+      {"smoother.relinearize_threshold", "0.5", [](O o) { return o.smoother.relinearize_threshold; }},
+      {"smoother.refactor_every", "100", [](O o) { return o.smoother.refactor_every; }},
+      {"smoother.wildfire_threshold", "0", [](O o) { return o.smoother.wildfire_threshold; }},
+      {"smoother.reweight_tolerance", "1e-3", [](O o) { return o.smoother.reweight_tolerance; }},
+  };
+  return list;
+}
+
+// "a.b.c" and v as YAML: "{a: {b: {c: v}}}".
+std::string nested(const std::string& key, const std::string& value) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return "{" + key + ": " + value + "}";
+  return "{" + key.substr(0, dot) + ": " + nested(key.substr(dot + 1), value) + "}";
+}
+
+// The dotted paths of every scalar in a YAML map.
+void leafKeys(const YAML::Node& node, const std::string& prefix, std::set<std::string>& out) {
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap()) leafKeys(kv.second, key + ".", out);
+    else out.insert(key);
+  }
+}
+
 TEST(EstimatorOptions, BundledConfigEqualsTheBuiltInDefaults) {
-  const EstimatorOptions file = loadEstimatorOptions(std::string(CANYON_CONFIG_DIR) + "/canyon.yaml");
+  const std::string path = std::string(CANYON_CONFIG_DIR) + "/canyon.yaml";
+  const EstimatorOptions file = loadEstimatorOptions(path);
   const EstimatorOptions d;
-  EXPECT_EQ(file.process.position_sigma, d.process.position_sigma);
-  EXPECT_EQ(file.process.ins_velocity_sigma, d.process.ins_velocity_sigma);
-  EXPECT_EQ(file.gnss.s_uere, d.gnss.s_uere);
-  EXPECT_EQ(file.gnss.pseudorange.A, d.gnss.pseudorange.A);
-  EXPECT_NEAR(file.gnss.pseudorange.min_elevation, d.gnss.pseudorange.min_elevation, 1e-15);
-  EXPECT_TRUE(std::isinf(file.smoother.window_s));
-  EXPECT_EQ(file.smoother.max_iterations, d.smoother.max_iterations);
-  EXPECT_EQ(file.retention_s, d.retention_s);
+  std::set<std::string> listed;
+  for (const Option& option : everyOption()) {
+    listed.insert(option.key);
+    EXPECT_EQ(option.field(file), option.field(d)) << option.key;
+  }
+  std::set<std::string> in_file;
+  leafKeys(YAML::LoadFile(path), "", in_file);
+  EXPECT_EQ(in_file, listed) << "config/canyon.yaml and the option list name different keys";
+}
+
+TEST(EstimatorOptions, EveryListedKeySetsItsOwnFieldAndNoOther) {
+  const EstimatorOptions d;
+  for (const Option& option : everyOption()) {
+    const EstimatorOptions o = parseEstimatorOptions(nested(option.key, option.other), "test");
+    for (const Option& other : everyOption())
+      if (other.key == option.key) EXPECT_NE(other.field(o), other.field(d)) << option.key << " did not change";
+      else EXPECT_EQ(other.field(o), other.field(d)) << option.key << " changed " << other.key;
+  }
 }
 
 TEST(EstimatorOptions, ValuesOverrideDefaults) {

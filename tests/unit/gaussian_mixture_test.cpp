@@ -2,6 +2,7 @@
 // histogram it is drawn over.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -181,11 +182,25 @@ TEST(Histogram, AllEqualValuesGiveOneBinAroundThem) {
 TEST(Histogram, MixtureCurveMatchesTheCountsOfALargeSample) {
   const std::vector<double> x = sample(kTruth, 50000, 3);
   const Histogram h = makeHistogram(x, 60);
-  // The expected count of a bin is about the curve at its centre times one; compare the sums.
-  const auto curve = mixtureCurve(kTruth, h, 2000);
+  // The curve is in counts per bin: its mean over a bin (trapezoids between the curve points) is
+  // the bin's expected count, which every bin's count must match within sampling noise.
+  const auto curve = mixtureCurve(kTruth, h, 6001);
+  ASSERT_EQ(curve.size(), 6001u);
+  EXPECT_DOUBLE_EQ(curve.front().x, h.lower);
+  EXPECT_DOUBLE_EQ(curve.back().x, h.binUpper(59));
+  std::vector<double> expected(h.counts.size(), 0.0);
+  for (std::size_t i = 1; i < curve.size(); ++i) {
+    const double mid = 0.5 * (curve[i].x + curve[i - 1].x);
+    const int bin = std::min(static_cast<int>((mid - h.lower) / h.bin_width), 59);
+    expected[bin] += 0.5 * (curve[i].count + curve[i - 1].count) * (curve[i].x - curve[i - 1].x) / h.bin_width;
+  }
   double area = 0;
-  for (std::size_t i = 1; i < curve.size(); ++i) area += curve[i].count * (curve[i].x - curve[i - 1].x);
-  EXPECT_NEAR(area / h.bin_width, h.total(), 0.01 * h.total());
+  for (std::size_t b = 0; b < expected.size(); ++b) {
+    area += expected[b];
+    // Poisson noise: 5 standard deviations, and one count for the emptiest bins.
+    EXPECT_NEAR(h.counts[b], expected[b], 5 * std::sqrt(expected[b]) + 1) << "bin " << b << " from " << h.binLower(b);
+  }
+  EXPECT_NEAR(area, h.total(), 0.01 * h.total());
 }
 
 }  // namespace

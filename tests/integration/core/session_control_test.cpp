@@ -70,13 +70,17 @@ TEST(SessionControl, DisableDropsTheEstimatorEnableStartsItAfreshWithItsWindow) 
 TEST(SessionControl, ResetOfTheVehicleLetsTheStreamStartOverAtAnEarlierTime) {
   VehicleSession s("car", defaults());
   const auto now = WallClock::now();
-  SequencedImu imu;
+  SequencedImu imu, earlier;
   imu.sample.time = 5'000'000'000;
+  earlier.sample.time = 1'000'000'000;
+  earlier.seq = 1;
   ASSERT_FALSE(s.addImu(imu, now));
   s.step(now, true, true);
   EXPECT_TRUE(s.addImu(imu, now)) << "the same time again is refused before a reset";
+  EXPECT_TRUE(s.addImu(earlier, now)) << "an earlier time is refused before a reset";
   EXPECT_TRUE(s.control({ControlCommand::Reset, std::nullopt, 0}).ok);
-  EXPECT_FALSE(s.addImu(imu, now));
+  EXPECT_FALSE(s.addImu(earlier, now)) << "after a reset the stream starts over at an earlier time";
+  EXPECT_FALSE(s.addImu(imu, now)) << "and goes on from there";
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "clients/adapters/gnss_ephemeris_time.h"
 #include "clients/adapters/ubx_frame.h"
 #include "clients/adapters/ubx_sfrbx.h"
+#include "shared_data.h"
 
 namespace canyon {
 namespace {
@@ -259,15 +260,9 @@ TEST(EphemerisDecoderTest, Crc24qOfAKnownMessage) {
 
 // ---- the walk_0827 recording ---------------------------------------------------------------------
 
-fs::path walkUbx() {
-  const char* env = std::getenv("CANYON_SHARED_DATA");
-  return fs::path(env ? env : CANYON_SHARED_DATA_DEFAULT) / "rtklibexplorer_gnss_imu" / "walk_0827" / "gnss_1730.ubx";
-}
+fs::path walkUbx() { return test::sharedData() / "rtklibexplorer_gnss_imu" / "walk_0827" / "gnss_1730.ubx"; }
 
-#define SKIP_WITHOUT_WALK()                                                                           \
-  if (!fs::is_regular_file(walkUbx()))                                                                \
-  GTEST_SKIP() << "walk_0827 recording not found at " << walkUbx()                                    \
-               << " (set CANYON_SHARED_DATA to the folder that holds rtklibexplorer_gnss_imu/)"
+#define SKIP_WITHOUT_WALK() CANYON_NEEDS_DATA(fs::is_regular_file(walkUbx()), "walk_0827 recording", walkUbx())
 
 std::vector<SfrbxMessage> walkSubframes() {
   std::ifstream in(walkUbx(), std::ios::binary);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "clients/adapters/gnss_ephemeris_time.h"
+#include "shared_data.h"
 
 namespace canyon {
 namespace {
@@ -157,14 +158,11 @@ TEST(RtklibImuCsvTest, TooFewTaggedLinesIsAnError) {
   fs::remove(p);
 }
 
-fs::path walkDir() {
-  const char* env = std::getenv("CANYON_SHARED_DATA");
-  return fs::path(env ? env : CANYON_SHARED_DATA_DEFAULT) / "rtklibexplorer_gnss_imu";
-}
+fs::path walkDir() { return test::sharedData() / "rtklibexplorer_gnss_imu"; }
 
 TEST(RtklibImuCsvTest, WalkMappingAgreesWithTheUpstreamConversionWithinTwentyMilliseconds) {
   const fs::path dir = walkDir() / "walk_0827";
-  if (!fs::is_regular_file(dir / "imu_1730.csv")) GTEST_SKIP() << "walk_0827 IMU not found in " << dir << " (set CANYON_SHARED_DATA)";
+  CANYON_NEEDS_DATA(fs::is_regular_file(dir / "imu_1730.csv"), "walk_0827 IMU", dir / "imu_1730.csv");
   std::string why;
   const auto tag = readRtklibTimeTag((dir / "imu_1730.csv.tag").string(), nullptr, &why);
   ASSERT_TRUE(tag) << why;
@@ -198,7 +196,7 @@ TEST(RtklibImuCsvTest, WalkMappingAgreesWithTheUpstreamConversionWithinTwentyMil
 
 TEST(RtklibImuCsvTest, DriveImuMapsWithAClockSlopeNearOne) {
   const fs::path dir = walkDir() / "drive_0708";
-  if (!fs::is_regular_file(dir / "imu_1934.csv")) GTEST_SKIP() << "drive_0708 IMU not found in " << dir << " (set CANYON_SHARED_DATA)";
+  CANYON_NEEDS_DATA(fs::is_regular_file(dir / "imu_1934.csv"), "drive_0708 IMU", dir / "imu_1934.csv");
   std::string why;
   const auto tag = readRtklibTimeTag((dir / "imu_1934.csv.tag").string(), nullptr, &why);
   ASSERT_TRUE(tag) << why;

@@ -11,6 +11,7 @@
 
 #include "clients/adapters/gnss_ephemeris_time.h"
 #include "solver/geodesy.h"
+#include "shared_data.h"
 
 namespace canyon {
 namespace {
@@ -126,10 +127,8 @@ TEST(RtklibPosTest, FilesWithoutAUsableHeaderAreRefusedWithTheReason) {
 }
 
 TEST(RtklibPosTest, WalkReferenceHas536PointsOf349Fixed) {
-  const char* env = std::getenv("CANYON_SHARED_DATA");
-  const fs::path p = fs::path(env ? env : CANYON_SHARED_DATA_DEFAULT) / "rtklibexplorer_gnss_imu" / "walk_0827" /
-                     "gnss_1730_sf.pos";
-  if (!fs::is_regular_file(p)) GTEST_SKIP() << "walk_0827 reference not found at " << p << " (set CANYON_SHARED_DATA)";
+  const fs::path p = test::sharedData() / "rtklibexplorer_gnss_imu" / "walk_0827" / "gnss_1730_sf.pos";
+  CANYON_NEEDS_DATA(fs::is_regular_file(p), "walk_0827 reference", p);
   std::string why;
   const auto data = readRtklibPos(p.string(), {}, &why);
   ASSERT_TRUE(data) << why;

@@ -12,23 +12,16 @@
 #include "clients/adapters/android_derived.h"
 #include "solver/geodesy.h"
 #include "solver/gnss/spp.h"
+#include "shared_data.h"
 
 namespace canyon {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path sharedData() {
-  if (const char* env = std::getenv("CANYON_SHARED_DATA")) return env;
-  return CANYON_SHARED_DATA_DEFAULT;
-}
+fs::path fixtureDir(const char* year_folder) { return test::sharedData() / "gsdc_android_fixtures" / year_folder; }
 
-fs::path fixtureDir(const char* year_folder) { return sharedData() / "gsdc_android_fixtures" / year_folder; }
-
-#define SKIP_WITHOUT(dir)                                                                               \
-  if (!fs::is_directory(dir))                                                                           \
-  GTEST_SKIP() << "GSDC Android fixtures not found at " << (dir)                                        \
-               << " (set CANYON_SHARED_DATA to the folder that holds gsdc_android_fixtures/)"
+#define SKIP_WITHOUT(dir) CANYON_NEEDS_DATA(fs::is_directory(dir), "GSDC Android fixtures", dir)
 
 // Nearest reference point within 0.5 s (the references are at 1 Hz on the same millisecond grid).
 const GroundTruth* truthAt(const std::vector<GroundTruth>& truth, GpsNanos t) {

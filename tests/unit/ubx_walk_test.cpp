@@ -20,21 +20,17 @@
 #include "solver/gnss/spp.h"
 #include "solver/log/log_reader.h"
 #include "solver/log/log_writer.h"
+#include "shared_data.h"
 
 namespace canyon {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path walkDir() {
-  const char* env = std::getenv("CANYON_SHARED_DATA");
-  return fs::path(env ? env : CANYON_SHARED_DATA_DEFAULT) / "rtklibexplorer_gnss_imu" / "walk_0827";
-}
+fs::path walkDir() { return test::sharedData() / "rtklibexplorer_gnss_imu" / "walk_0827"; }
 
-#define SKIP_WITHOUT_WALK()                                                                           \
-  if (!fs::is_regular_file(walkDir() / "gnss_1730.ubx"))                                              \
-  GTEST_SKIP() << "walk_0827 recording not found in " << walkDir()                                    \
-               << " (set CANYON_SHARED_DATA to the folder that holds rtklibexplorer_gnss_imu/)"
+#define SKIP_WITHOUT_WALK() \
+  CANYON_NEEDS_DATA(fs::is_regular_file(walkDir() / "gnss_1730.ubx"), "walk_0827 recording", walkDir() / "gnss_1730.ubx")
 
 std::vector<std::uint8_t> walkBytes() {
   std::ifstream in(walkDir() / "gnss_1730.ubx", std::ios::binary);

@@ -146,18 +146,25 @@ void FakeServer::publishEpoch(std::int64_t time_ns, const double (&ecef)[3], std
     }
     residuals_.write(r);
   }
-  if (final_time_ns >= 0) {
-    OwnedSample<canyon_v1_FinalState> f;
-    copyBounded(f->vehicle_id, vehicle_);
-    f->estimator = canyon_v1_ESTIMATOR_FGO_TC;
-    f->time_ns = final_time_ns;
-    f->seq = final_seq_++;
-    for (int i = 0; i < 3; ++i) f->state.position[i] = ecef[i] - 10;
-    f->state.clock_mask = 0b0001;
-    f->state.clock_bias_m[0] = 999.0;
-    f->state.time_ns = final_time_ns;
-    finals_.write(f);
-  }
+  if (final_time_ns >= 0) writeFinalState(final_time_ns, ecef);
+}
+
+void FakeServer::publishFinalState(std::int64_t time_ns, const double (&ecef)[3]) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  writeFinalState(time_ns, ecef);
+}
+
+void FakeServer::writeFinalState(std::int64_t time_ns, const double (&ecef)[3]) {
+  OwnedSample<canyon_v1_FinalState> f;
+  copyBounded(f->vehicle_id, vehicle_);
+  f->estimator = canyon_v1_ESTIMATOR_FGO_TC;
+  f->time_ns = time_ns;
+  f->seq = final_seq_++;
+  for (int i = 0; i < 3; ++i) f->state.position[i] = ecef[i] - 10;
+  f->state.clock_mask = 0b0001;
+  f->state.clock_bias_m[0] = 999.0;
+  f->state.time_ns = time_ns;
+  finals_.write(f);
 }
 
 void FakeServer::publishStatus(std::int64_t time_ns) {

@@ -34,6 +34,8 @@ class FakeServer {
   // estimator), the LC residuals (ENU) and TC residuals (two satellites), and a FinalState of
   // the FGO-TC state `final_time_ns` when it is >= 0.
   void publishEpoch(std::int64_t time_ns, const double (&ecef)[3], std::int64_t final_time_ns = -1);
+  // Only the FGO-TC FinalState of `time_ns`, as the server publishes its open windows at its stop.
+  void publishFinalState(std::int64_t time_ns, const double (&ecef)[3]);
   void publishStatus(std::int64_t time_ns);
   // True when every matched reader acknowledged every output sample (they sit in its history).
   bool waitForAcks(std::chrono::milliseconds timeout);
@@ -44,6 +46,7 @@ class FakeServer {
  private:
   void serve();
   void answer(const canyon_v1_ControlRequest& request);
+  void writeFinalState(std::int64_t time_ns, const double (&ecef)[3]);  // mutex_ held
 
   std::string vehicle_;
   double max_window_s_;

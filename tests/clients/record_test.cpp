@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "child_process.h"
@@ -46,6 +47,14 @@ class RecordTest : public ::testing::Test {
       std::this_thread::sleep_for(50ms);
     EXPECT_TRUE(server_->waitForRecorder(10s)) << "canyon-record did not subscribe: " << child->err();
     return child;
+  }
+  // The recording as it is on disk now; nullopt while a row is being written.
+  std::optional<Recording> recordingOnDisk() const {
+    try {
+      return readRecording(work_ + "/rec");
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
   }
   void publishEpochs(int first, int last) {
     for (int k = first; k <= last; ++k) server_->publishEpoch(kT0 + k * kSecond, kOrigin, k > 1 ? kT0 + (k - 1) * kSecond : -1);
@@ -159,14 +168,12 @@ TEST_F(RecordTest, KilledRecorderLeavesAReadableRecordingOfWholeRows) {
   // Every row is flushed as it is written: wait (bounded) until all epochs are on disk.
   const std::string estimates_csv = work_ + "/rec/estimates.csv";
   auto allOnDisk = [&] {
-    try {
-      auto n = countByEstimator(readRecording(work_ + "/rec").estimates, EstimateRowKind::RealTime);
-      for (EstimatorKind k : kAllEstimators)
-        if (n[k] < kEpochs) return false;
-      return true;
-    } catch (const std::exception&) {
-      return false;  // a row being written
-    }
+    const std::optional<Recording> now = recordingOnDisk();
+    if (!now) return false;
+    auto n = countByEstimator(now->estimates, EstimateRowKind::RealTime);
+    for (EstimatorKind k : kAllEstimators)
+      if (n[k] < kEpochs) return false;
+    return true;
   };
   for (int i = 0; i < 100 && !allOnDisk(); ++i) std::this_thread::sleep_for(100ms);
   const std::string before_kill = test::readFile(estimates_csv);
@@ -193,6 +200,27 @@ TEST_F(RecordTest, KilledRecorderLeavesAReadableRecordingOfWholeRows) {
   EXPECT_EQ(again->wait(20s).value_or(-1), 0) << again->err();
   EXPECT_EQ(test::readFile(estimates_csv).compare(0, before_kill.size(), before_kill), 0)
       << "rows changed by the appending recorder";
+}
+
+TEST_F(RecordTest, FinalStatesOfAVehicleWhoseEstimatesItNeverSawCarryTheWindowOfItsStatus) {
+  // A recorder restarted after a vehicle's last estimate receives only the final states the
+  // server publishes at its stop; the vehicle's Status says which window they left.
+  auto recorder = startRecorder({}, "record");
+  server_->publishStatus(kT0);
+  for (int i = 0; i < 100; ++i) {
+    const std::optional<Recording> now = recordingOnDisk();
+    if (now && !now->status.empty()) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  server_->publishFinalState(kT0, kOrigin);
+  ASSERT_TRUE(server_->waitForAcks(10s));
+  recorder->signal(SIGTERM);
+  ASSERT_EQ(recorder->wait(20s).value_or(-1), 0) << recorder->err();
+  const Recording rec = readRecording(work_ + "/rec");
+  ASSERT_FALSE(rec.status.empty());
+  ASSERT_EQ(rec.estimates.size(), 1u);
+  EXPECT_EQ(rec.estimates[0].kind, EstimateRowKind::Final);
+  EXPECT_EQ(rec.estimates[0].window_s, 30.0);
 }
 
 TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt) {

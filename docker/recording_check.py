@@ -9,6 +9,18 @@ it does not and 2 when a file cannot be read. Columns are found by name, as the 
                                               (the 0-based epoch a replay resumes at)
   epochs     REC VEHICLE REFERENCE [KIND...]  every reference row (estimator, kind, time) arrived once
   positions  REC VEHICLE REFERENCE TOLERANCE_M real-time positions equal the reference's
+  same       REC VEHICLE REFERENCE [KIND...]  every reference row has a row in REC with the same
+                                              text in every cell but vehicle_id (exact: the
+                                              writer's numbers round-trip)
+  same-state REC VEHICLE REFERENCE [KIND...]  the same, window_s excepted (a reference run that
+                                              reproduces a window change labels every row with
+                                              the last window)
+  switched   REC VEHICLE ESTIMATOR LOG        GNSS epochs of LOG before the first real-time row
+                                              whose window is not the first row's (the 0-based
+                                              epoch a window change applied before)
+  accepted   REC VEHICLE LOG MAX_REJECTED     the vehicle's last status: the server took every
+                                              IMU, GNSS and FIX record of LOG once (received
+                                              minus rejected), rejecting at most MAX_REJECTED
   window     REC VEHICLE ESTIMATOR FROM TO     the window switched once, FROM -> TO, mid-stream
   unchanged  REC VEHICLE ESTIMATOR WINDOW      every real-time row has this window
   consistent REC                               three tables, one header each, every row complete
@@ -119,6 +131,81 @@ def cmd_positions(rec, vehicle, reference, tolerance):
     return 0 if worst <= tolerance else 1
 
 
+def cmd_same(rec, vehicle, reference, *kinds, ignored=("vehicle_id",)):
+    kinds = kinds or ("realtime",)
+    got = {key(r): r for r in estimates(rec, vehicle) if r["kind"] in kinds}
+    want = [r for r in estimates(reference) if r["kind"] in kinds]
+    if not want:
+        print(f"reference {reference} has no {'/'.join(kinds)} rows")
+        return 1
+    missing, differing = [], []
+    for ref in want:
+        row = got.get(key(ref))
+        if row is None:
+            missing.append(key(ref))
+            continue
+        columns = [c for c in ref if c not in ignored and row.get(c) != ref[c]]
+        if columns:
+            c = columns[0]
+            differing.append(f"{key(ref)} {c} {row.get(c)} != {ref[c]}")
+    print(f"{len(want) - len(missing)} {'/'.join(kinds)} rows of {vehicle} compared with {reference}: "
+          f"{len(differing)} differ, {len(missing)} missing"
+          + (f"; first difference {differing[0]}" if differing else "")
+          + (f"; first missing {missing[0]}" if missing else ""))
+    return 0 if not missing and not differing else 1
+
+
+def cmd_same_state(rec, vehicle, reference, *kinds):
+    return cmd_same(rec, vehicle, reference, *kinds, ignored=("vehicle_id", "window_s"))
+
+
+def cmd_switched(rec, vehicle, estimator, log):
+    rows = [r for r in estimates(rec, vehicle) if r["estimator"] == estimator and r["kind"] == "realtime"]
+    rows.sort(key=lambda r: int(r["time_ns"]))
+    first_other = next((int(r["time_ns"]) for r in rows if r["window_s"] != rows[0]["window_s"]), None)
+    if first_other is None:
+        print(f"{estimator} of {vehicle}: the window never changed")
+        return 1
+    times = []
+    try:
+        with open(log, encoding="utf-8") as f:
+            times = [int(line.split()[1]) for line in f if line.startswith("GNSS")]
+    except OSError as e:
+        raise Unreadable(f"{log}: {e.strerror}")
+    print(sum(1 for t in times if t < first_other))
+    return 0
+
+
+def log_counts(log):
+    """IMU records, GNSS epochs and FIX records of a canonical log (what replay sends)."""
+    counts = collections.Counter()
+    try:
+        with open(log, encoding="utf-8") as f:
+            for line in f:
+                fields = line.split()
+                if fields and fields[0] in ("IMU", "GNSS", "FIX"):
+                    counts[fields[0]] += 1
+    except OSError as e:
+        raise Unreadable(f"{log}: {e.strerror}")
+    return counts
+
+
+def cmd_accepted(rec, vehicle, log, max_rejected):
+    path, header, rows = read_table(rec, "status.csv")
+    mine = [dict(zip(header, r)) for r in rows if dict(zip(header, r)).get("vehicle_id") == vehicle]
+    if not mine:
+        print(f"{path}: no status of {vehicle}")
+        return 1
+    last = mine[-1]
+    sent = log_counts(log)
+    received = {"IMU": int(last["received_imu"]), "GNSS": int(last["received_gnss"]), "FIX": int(last["received_fix"])}
+    rejected = int(last["rejected"])
+    text = ", ".join(f"{k} {received[k]} received of {sent[k]} in the log" for k in ("IMU", "GNSS", "FIX"))
+    print(f"last status of {vehicle}: {text}, {rejected} rejected (at most {max_rejected})")
+    every_one_taken = sum(received.values()) - rejected == sum(sent.values())
+    return 0 if every_one_taken and all(received[k] >= sent[k] for k in sent) and rejected <= int(max_rejected) else 1
+
+
 def realtime_windows(rec, vehicle, estimator):
     rows = [r for r in estimates(rec, vehicle) if r["estimator"] == estimator and r["kind"] == "realtime"]
     rows.sort(key=lambda r: int(r["time_ns"]))
@@ -189,7 +276,8 @@ def cmd_prefix(snapshot, rec):
 COMMANDS = {
     "count": (cmd_count, 3), "resume": (cmd_resume, 3), "epochs": (cmd_epochs, 3), "positions": (cmd_positions, 4),
     "window": (cmd_window, 5), "unchanged": (cmd_unchanged, 4), "consistent": (cmd_consistent, 1),
-    "prefix": (cmd_prefix, 2),
+    "prefix": (cmd_prefix, 2), "same": (cmd_same, 3), "same-state": (cmd_same_state, 3),
+    "switched": (cmd_switched, 4), "accepted": (cmd_accepted, 4),
 }
 
 
@@ -199,7 +287,7 @@ def main(argv):
         return 2
     command, arity = COMMANDS[argv[1]]
     args = argv[2:]
-    if len(args) < arity or (command is not cmd_epochs and len(args) != arity):
+    if len(args) < arity or (command not in (cmd_epochs, cmd_same, cmd_same_state) and len(args) != arity):
         print(f"recording_check {argv[1]}: expected {arity} arguments, got {len(args)}", file=sys.stderr)
         return 2
     try:

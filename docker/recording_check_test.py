@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Self-test of recording_check.py: each check passes on a good recording and fails on one that
 has the fault it is there to find (a lost row, a duplicated row, a moved position, no window
-change, a cut-off line, a repeated header, rows rewritten by a restart). docker/test runs it
+change, a cut-off line, a repeated header, rows rewritten by a restart, a wrong count, a sample
+the server did not take). docker/test runs it
 first, so a check that could not fail is caught before it is trusted."""
 
 import os
@@ -31,6 +32,25 @@ def write_recording(directory, vehicle, rows, windows=None):
 
 def run(*args):
     return subprocess.run(CHECK + list(args), capture_output=True, text=True).returncode
+
+
+def printed(*args):
+    return subprocess.run(CHECK + list(args), capture_output=True, text=True).stdout.strip()
+
+
+def write_status(directory, vehicle, rows):
+    """status.csv of (received_imu, received_gnss, received_fix, rejected) rows, in order."""
+    with open(os.path.join(directory, "status.csv"), "w") as f:
+        f.write("vehicle_id,time_ns,estimator,window_s,received_imu,received_gnss,received_fix,rejected\n")
+        for i, (imu, gnss, fix, rejected) in enumerate(rows):
+            f.write(f"{vehicle},{1000 * (i + 1)},fgo-tc,10,{imu},{gnss},{fix},{rejected}\n")
+
+
+def moved_by(tmp, rows, x):
+    """A recording of `rows` whose last position x is written as the text `x`."""
+    directory = os.path.join(tmp, "moved_" + x)
+    write_recording(directory, "car", rows[:-1] + [rows[-1][:3] + (x,)])
+    return directory
 
 
 def main():
@@ -71,13 +91,51 @@ def main():
         back = os.path.join(tmp, "back")
         write_recording(back, "car", base + [("fgo-tc", "realtime", 4000, 1.0)], [0, 0, 0, 10, 5, 5, 10])
         expect("window that switched back", 1, "window", back, "car", "fgo-tc", "10", "5")
-        expect("count of real-time rows", 0, "count", good, "car", "fgo-tc")
+        for what, directory, want in (("count of real-time rows", good, "3"), ("count after a lost row", lost, "2"),
+                                      ("count of another vehicle", ref, "0")):
+            got = printed("count", directory, "car", "fgo-tc")
+            if got != want:
+                failures.append(f"{what}: printed {got!r}, expected {want}")
+
+        expect("same rows as the reference", 0, "same", good, "car", ref)
+        expect("same rows, a position 1e-9 m off", 1, "same", moved_by(tmp, base, "1.000000001"), "car", ref)
+        expect("same rows, one lost", 1, "same", lost, "car", ref)
+        finals = base + [("fgo-tc", "final", t, 1.0) for t in (1000, 2000, 3000)]
+        write_recording(os.path.join(tmp, "finals_ref"), "offline", finals)
+        write_recording(os.path.join(tmp, "finals_off"), "car", finals[:-1] + [("fgo-tc", "final", 3000, 1.5)])
+        expect("same final rows, one moved", 1, "same", os.path.join(tmp, "finals_off"), "car",
+               os.path.join(tmp, "finals_ref"), "final")
+        expect("same real-time rows, finals not asked for", 0, "same", os.path.join(tmp, "finals_off"), "car",
+               os.path.join(tmp, "finals_ref"), "realtime")
         log = os.path.join(tmp, "log")
         with open(log, "w") as f:
-            f.write("canyon-log 1\nGNSS 1000 0\nFIX 1000 1 2 3 1 5\nGNSS 2000 0\nGNSS 3000 0\nGNSS 4000 0\n")
+            f.write("canyon-log 1\nIMU 500 0 0 9.8 0 0 0\nIMU 1000 0 0 9.8 0 0 0\nGNSS 1000 0\nFIX 1000 1 2 3 1 5\n"
+                    "IMU 1500 0 0 9.8 0 0 0\nGNSS 2000 0\nIMU 2500 0 0 9.8 0 0 0\nGNSS 3000 0\nGNSS 4000 0\n")
         resumed = subprocess.run(CHECK + ["resume", lost, "car", log], capture_output=True, text=True).stdout
         if resumed.strip() != "3":
             failures.append(f"resume after epochs 1000..3000 of 4: printed {resumed.strip()!r}, expected 3")
+
+        # fgo-tc switches 10 -> 5 at 2000: GNSS epoch 1000 comes before it
+        got = printed("switched", switched, "car", "fgo-tc", log)
+        if got != "1":
+            failures.append(f"switched at the second epoch: printed {got!r}, expected 1")
+        expect("switched without a change", 1, "switched", good, "car", "fgo-tc", log)
+        expect("same-state ignores the window", 0, "same-state", switched, "car", ref)
+        expect("same compares the window", 1, "same", switched, "car", ref)
+        expect("same-state, a position 1e-9 m off", 1, "same-state", moved_by(tmp, base, "1.000000001"), "car", ref)
+
+        counted = os.path.join(tmp, "counted")
+        shutil.copytree(good, counted)
+        write_status(counted, "car", [(2, 1, 0, 0), (4, 4, 1, 0)])
+        expect("every sample of the log taken", 0, "accepted", counted, "car", log, "0")
+        expect("status of another vehicle", 1, "accepted", counted, "truck", log, "0")
+        write_status(counted, "car", [(4, 4, 1, 0), (3, 4, 1, 0)])
+        expect("an IMU sample not received (the last status counts)", 1, "accepted", counted, "car", log, "0")
+        write_status(counted, "car", [(4, 5, 1, 1)])
+        expect("an epoch received twice, refused once", 0, "accepted", counted, "car", log, "1")
+        expect("more rejections than allowed", 1, "accepted", counted, "car", log, "0")
+        write_status(counted, "car", [(4, 4, 1, 1)])
+        expect("an epoch rejected, none sent again", 1, "accepted", counted, "car", log, "1")
 
         expect("consistent recording", 0, "consistent", good)
         cut = os.path.join(tmp, "cut")

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "solver/estimation/estimator_options.h"
 #include "solver/evaluation/comparison.h"
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
   CLI::App app{"canyon-offline: run EKF-LC, EKF-TC, FGO-LC and FGO-TC on a canonical log and compare them "
                "against its ground truth (the paper's Table 2 and Fig. 8)."};
   std::string log_path, config_path, window_text, sweep_text, record_dir;
-  std::vector<std::string> estimator_names;
+  std::vector<std::string> estimator_names, window_change_texts;
   bool fixed_only = false, quiet_issues = false;
   app.add_option("log", log_path, "canonical log (see docs/log-format.md)")->required()->check(CLI::ExistingFile);
   app.add_option("-c,--config", config_path, "estimator config (YAML, see config/canyon.yaml); defaults are the paper's")
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
   app.add_option("-e,--estimators", estimator_names, "estimators to run: ekf-lc ekf-tc fgo-lc fgo-tc (default: all)")
       ->delimiter(',');
   app.add_option("-w,--window", window_text, "FGO window in seconds, or 'batch' (overrides the config)");
+  app.add_option("--window-change", window_change_texts,
+                 "EPOCH:SECONDS: set the FGO window before the 0-based epoch EPOCH of each factor graph, as "
+                 "canyon-ctl set-window does at run time (repeatable)");
   app.add_option("--sweep", sweep_text, "FGO-TC window sweep, e.g. 1,5,10,30,batch (Fig. 8)");
   app.add_flag("--fixed-only", fixed_only, "evaluate only against truth points marked fixed (RTK fix)");
   app.add_option("--record", record_dir,
@@ -71,6 +75,23 @@ int main(int argc, char** argv) {
   if (!window_text.empty()) {
     run_options.window_s = parseWindow(window_text);
     if (!run_options.window_s) { std::cerr << "canyon-offline: --window: expected seconds >= 0 or 'batch'\n"; return 2; }
+  }
+  for (const std::string& text : window_change_texts) {
+    const auto colon = text.find(':');
+    std::optional<double> window = colon == std::string::npos ? std::nullopt : parseWindow(text.substr(colon + 1));
+    int epoch = -1;
+    try {
+      std::size_t used = 0;
+      epoch = std::stoi(text.substr(0, colon), &used);
+      if (used != colon) epoch = -1;
+    } catch (const std::exception&) {
+    }
+    if (epoch < 0 || !window) {
+      std::cerr << "canyon-offline: --window-change: '" << text << "' is not EPOCH:SECONDS (epoch >= 0, seconds >= 0 "
+                << "or 'batch')\n";
+      return 2;
+    }
+    run_options.window_changes.push_back({epoch, *window});
   }
   std::vector<double> sweep;
   if (!sweep_text.empty()) {

@@ -4,11 +4,12 @@
 # canyon-offline on the same log and window (the "used time" rows excepted: the server's time is
 # measured in another process), also when the replay is killed mid-stream and resumed
 # (canyon-replay --resume): nothing lost, nothing counted twice, and when the log comes through a
-# pipe (canyon-replay --live -).
-# usage: dds_loop_equals_offline.sh BUILD_DIR WORK_DIR DOMAIN
+# pipe (canyon-replay --live -). Recordings round-trip exactly, so every recorded estimate must
+# equal canyon-offline's to the last bit and the server must have taken every sample once.
+# usage: dds_loop_equals_offline.sh BUILD_DIR WORK_DIR DOMAIN ($CANYON_EVAL_DOMAIN overrides DOMAIN)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-bin=$1 work=$2 domain=$3
+bin=$1 work=$2 domain=${CANYON_EVAL_DOMAIN:-$3}
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
@@ -31,6 +32,16 @@ for run in loop live; do
       fail "'$title' over DDS ($run) differs from canyon-offline's"
   done
 done
+check=(python3 "$root/docker/recording_check.py")
+imu=$(grep -c '^IMU' sim.log) epochs=$(grep -c '^GNSS' sim.log)
+for run in loop live; do
+  "${check[@]}" same $run/recording demo-car offline realtime final >&2 ||
+    fail "the DDS $run recording differs from canyon-offline's"
+done
+# The resumed replay sends again what the server held unprocessed: refused as duplicates.
+"${check[@]}" accepted loop/recording demo-car sim.log $(( 2 * imu / epochs + 4 )) >&2 ||
+  fail "the server did not take every sample of the log once across the kill"
+"${check[@]}" accepted live/recording demo-car sim.log 0 >&2 || fail "the server did not take every sample of the log once"
 for png in trajectory_lc trajectory_tc error_cdf; do
   [ -s "loop/plots/$png.png" ] || fail "loop/plots/$png.png was not written"
 done

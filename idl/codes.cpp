@@ -9,23 +9,10 @@ constexpr std::string_view kCommandNames[] = {"get_window", "set_window", "enabl
 constexpr int kNumCommands = sizeof(kCommandNames) / sizeof(kCommandNames[0]);
 }  // namespace
 
-// The IDL numbers systems exactly as canyon::GnssSystem does; these guard that.
-static_assert(canyon_v1_SYSTEM_GPS == static_cast<int>(GnssSystem::GPS));
-static_assert(canyon_v1_SYSTEM_GLONASS == static_cast<int>(GnssSystem::GLONASS));
-static_assert(canyon_v1_SYSTEM_GALILEO == static_cast<int>(GnssSystem::Galileo));
-static_assert(canyon_v1_SYSTEM_BEIDOU == static_cast<int>(GnssSystem::BeiDou));
-static_assert(canyon_v1_NUM_SYSTEMS == kNumSystems);
 // kCommandNames is indexed by command code.
 static_assert(canyon_v1_COMMAND_GET_WINDOW == 0 && canyon_v1_COMMAND_SET_WINDOW == 1 &&
               canyon_v1_COMMAND_ENABLE == 2 && canyon_v1_COMMAND_DISABLE == 3 &&
               canyon_v1_COMMAND_RESET == 4);
-
-std::uint8_t systemCode(GnssSystem system) { return static_cast<std::uint8_t>(index(system)); }
-
-std::optional<GnssSystem> systemFromCode(std::uint8_t code) {
-  if (code >= kNumSystems) return std::nullopt;
-  return kAllSystems[code];
-}
 
 std::string_view estimatorName(Estimator e) { return kEstimatorNames[code(e)]; }
 

@@ -1,18 +1,16 @@
 #pragma once
-// The octet codes of the wire contract (idl/canyon.idl) as C++ enums, with names for command
-// lines and logs. *FromCode() returns nullopt for a code this build does not know (a newer peer),
-// so the receiver can reject the sample with a reason instead of misreading it.
+// The estimator and command octet codes of the wire contract (idl/canyon.idl) as C++ enums, with
+// names for command lines and logs. (The system codes map to the solver's GnssSystem, so they live
+// with the conversions: idl/conversions/system_code.h.) *FromCode() returns nullopt for a code
+// this build does not know (a newer peer), so the receiver can refuse the sample with a reason
+// instead of misreading it.
 #include <cstdint>
 #include <optional>
 #include <string_view>
 
 #include "idl/canyon.h"
-#include "solver/gnss/system.h"
 
 namespace canyon::wire {
-
-std::uint8_t systemCode(GnssSystem system);
-std::optional<GnssSystem> systemFromCode(std::uint8_t code);
 
 enum class Estimator : std::uint8_t {
   EkfLc = canyon_v1_ESTIMATOR_EKF_LC,

@@ -7,7 +7,7 @@
 //   canyon::Participant participant(domain);
 //   canyon::Writer<canyon_v1_ImuSample> writer(participant);
 //   writer.waitForMatch(std::chrono::seconds(5));
-//   writer.write(canyon::toWire(imu, "car1", seq++));   // idl/conversions.h
+//   writer.write(canyon::toWire(imu, "car1", seq++));   // idl/conversions/measurements.h
 //   writer.waitForAcks(std::chrono::seconds(5));
 #include "idl/canyon.h"
 #include "idl/dds_config.h"

@@ -10,8 +10,9 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
-#include "idl/conversions.h"
-#include "idl/diagnostic.h"
+#include "idl/conversions/diagnostic.h"
+#include "idl/conversions/measurements.h"
+#include "idl/conversions/refusal_code.h"
 #include "server/estimator_codes.h"
 #include "server/memory_usage.h"
 #include "server/wire_outputs.h"
@@ -189,7 +190,7 @@ bool Server::takeImu(Clock::time_point now) {
     if (!v) continue;
     if (auto why = v->session.addImu(SequencedImu{s.seq, std::move(imu).value()}, now)) {
       ++v->imu.rejected;
-      diagnose(v, topics::kImu, WireHeader{id, s.time_ns, s.seq}, why->code, why->reason);
+      diagnose(v, topics::kImu, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(why->code), why->reason);
     }
   }
   return batch.size() < kImuBatch;
@@ -215,7 +216,7 @@ bool Server::takePseudoranges(Clock::time_point now) {
     if (!v) continue;
     if (auto why = v->session.addEpoch(GnssEpoch{s.seq, std::move(epoch).value()}, now)) {
       ++v->epochs.rejected;
-      diagnose(v, topics::kPseudorangeEpoch, WireHeader{id, s.time_ns, s.seq}, why->code, why->reason);
+      diagnose(v, topics::kPseudorangeEpoch, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(why->code), why->reason);
       acknowledge(*v, GnssSource::Pseudoranges, s.seq, s.time_ns, false);
     }
   }
@@ -242,7 +243,7 @@ bool Server::takeFixes(Clock::time_point now) {
     if (!v) continue;
     if (auto why = v->session.addEpoch(GnssEpoch{s.seq, std::move(fix).value()}, now)) {
       ++v->fixes.rejected;
-      diagnose(v, topics::kPositionFix, WireHeader{id, s.time_ns, s.seq}, why->code, why->reason);
+      diagnose(v, topics::kPositionFix, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(why->code), why->reason);
       acknowledge(*v, GnssSource::Fix, s.seq, s.time_ns, false);
     }
   }
@@ -260,7 +261,7 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
   const std::string& id = v.session.id();
   for (const RejectedImu& r : step.imu_rejections) {
     ++v.imu.rejected;
-    diagnose(&v, topics::kImu, WireHeader{id, r.time, r.seq}, r.rejection.code, r.rejection.reason);
+    diagnose(&v, topics::kImu, WireHeader{id, r.time, r.seq}, wire::diagnosticCode(r.refusal.code), r.refusal.reason);
   }
   for (const EpochOutcome& epoch : step.epochs) {
     const bool pseudoranges = epoch.source == GnssSource::Pseudoranges;

@@ -16,8 +16,8 @@
 #include <memory>
 #include <string>
 
+#include "idl/conversions/decoded.h"
 #include "idl/dds.h"
-#include "idl/decoded.h"
 #include "idl/loss_counter.h"
 #include "server/server_options.h"
 #include "server/vehicle_session.h"

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 
-#include "idl/canyon.h"
 
 namespace canyon {
 namespace {
@@ -19,18 +18,18 @@ WallClock::duration toDuration(double seconds) {
 
 TimeAligner::TimeAligner(AlignmentOptions options) : options_(options) {}
 
-std::optional<Rejection> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
+std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
   if (!first_seen_) first_seen_ = now;
   const GpsNanos t = imu.sample.time;
   if ((last_released_imu_ && t == *last_released_imu_) || imu_.count(t)) {
-    return Rejection{canyon_v1_DIAGNOSTIC_DUPLICATE,
-                     fmt::format("IMU sample at {:.3f} s has the time of one already received", toSeconds(t))};
+    return Refusal{RefusalCode::Duplicate,
+                   fmt::format("IMU sample at {:.3f} s has the time of one already received", toSeconds(t))};
   }
   if (processed_until_ && t <= *processed_until_) {
-    return Rejection{canyon_v1_DIAGNOSTIC_OUT_OF_ORDER,
-                     fmt::format("IMU sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
-                                 "was already processed (it came too late to be sorted in)",
-                                 toSeconds(t), toSeconds(*processed_until_))};
+    return Refusal{RefusalCode::OutOfOrder,
+                   fmt::format("IMU sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
+                               "was already processed (it came too late to be sorted in)",
+                               toSeconds(t), toSeconds(*processed_until_))};
   }
   imu_.emplace(t, imu);
   if (!newest_imu_ || t > *newest_imu_) newest_imu_ = t;
@@ -38,7 +37,7 @@ std::optional<Rejection> TimeAligner::addImu(const SequencedImu& imu, WallClock:
   return std::nullopt;
 }
 
-std::optional<Rejection> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
+std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
   if (!first_seen_) first_seen_ = now;
   const GpsNanos t = epoch.time();
   const GnssSource source = epoch.source();
@@ -46,8 +45,8 @@ std::optional<Rejection> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_
   for (auto [it, end] = pending_.equal_range(t); it != end && !duplicate; ++it)
     duplicate = it->second.epoch.source() == source;
   if (duplicate) {
-    return Rejection{canyon_v1_DIAGNOSTIC_DUPLICATE, fmt::format("{} at {:.3f} s has the time of one already received",
-                                                                 gnssSourceName(source), toSeconds(t))};
+    return Refusal{RefusalCode::Duplicate, fmt::format("{} at {:.3f} s has the time of one already received",
+                                                       gnssSourceName(source), toSeconds(t))};
   }
   pending_.emplace(t, Pending{std::move(epoch), now});
   return std::nullopt;

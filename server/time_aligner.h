@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "server/gnss_epoch.h"
-#include "server/rejection.h"
 #include "server/server_options.h"
 #include "solver/measurements.h"
+#include "solver/refusal.h"
 
 namespace canyon {
 
@@ -42,8 +42,8 @@ class TimeAligner {
   explicit TimeAligner(AlignmentOptions options);
 
   // nullopt when accepted (held until it can be released), else why not.
-  std::optional<Rejection> addImu(const SequencedImu& imu, WallClock::time_point now);
-  std::optional<Rejection> addEpoch(GnssEpoch epoch, WallClock::time_point now);
+  std::optional<Refusal> addImu(const SequencedImu& imu, WallClock::time_point now);
+  std::optional<Refusal> addEpoch(GnssEpoch epoch, WallClock::time_point now);
 
   // Appends what may go to the estimators now, in processing order. `holds_may_expire`: the
   // caller has taken everything its readers had, so an epoch still waiting for IMU after

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "idl/canyon.h"
 #include "solver/estimation/fgo_estimator.h"
 
 namespace canyon {
@@ -53,11 +52,11 @@ std::vector<RetiredWindow> VehicleSession::finish() {
   return takeRetired();
 }
 
-std::optional<Rejection> VehicleSession::addImu(const SequencedImu& imu, WallClock::time_point now) {
+std::optional<Refusal> VehicleSession::addImu(const SequencedImu& imu, WallClock::time_point now) {
   return aligner_.addImu(imu, now);
 }
 
-std::optional<Rejection> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
+std::optional<Refusal> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
   return aligner_.addEpoch(std::move(epoch), now);
 }
 
@@ -84,7 +83,7 @@ void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
     if (!s.estimator->addImu(imu.sample, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
   }
   if (refused) {
-    step.imu_rejections.push_back({imu.seq, imu.sample.time, {canyon_v1_DIAGNOSTIC_REJECTED_BY_MODEL, *refused}});
+    step.imu_rejections.push_back({imu.seq, imu.sample.time, {RefusalCode::RejectedByModel, *refused}});
   }
 }
 

@@ -15,10 +15,10 @@
 #include "server/control_order.h"
 #include "server/gnss_epoch.h"
 #include "server/latency_window.h"
-#include "server/rejection.h"
 #include "server/server_options.h"
 #include "server/time_aligner.h"
 #include "solver/estimation/estimator.h"
+#include "solver/refusal.h"
 
 namespace canyon {
 
@@ -48,7 +48,7 @@ struct EpochOutcome {
 struct RejectedImu {
   std::uint64_t seq = 0;
   GpsNanos time = 0;
-  Rejection rejection;
+  Refusal refusal;
 };
 
 struct SessionStep {
@@ -82,8 +82,8 @@ class VehicleSession {
 
   const std::string& id() const { return id_; }
 
-  std::optional<Rejection> addImu(const SequencedImu& imu, WallClock::time_point now);
-  std::optional<Rejection> addEpoch(GnssEpoch epoch, WallClock::time_point now);
+  std::optional<Refusal> addImu(const SequencedImu& imu, WallClock::time_point now);
+  std::optional<Refusal> addEpoch(GnssEpoch epoch, WallClock::time_point now);
   // Feeds the estimators what the aligner releases (see TimeAligner::release).
   SessionStep step(WallClock::time_point now, bool holds_may_expire, bool flush);
 

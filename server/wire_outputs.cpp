@@ -5,6 +5,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
+#include "idl/conversions/system_code.h"
 #include "server/estimator_codes.h"
 #include "solver/geodesy.h"
 

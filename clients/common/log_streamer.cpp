@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 
 namespace canyon {
 namespace {

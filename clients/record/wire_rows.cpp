@@ -8,6 +8,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
+#include "idl/conversions/system_code.h"
 
 namespace canyon {
 namespace {

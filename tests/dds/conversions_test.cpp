@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "idl/conversions.h"
-#include "idl/diagnostic.h"
+#include "idl/conversions/diagnostic.h"
+#include "idl/conversions/measurements.h"
 #include "test_support.h"
 
 namespace canyon {

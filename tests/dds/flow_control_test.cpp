@@ -6,7 +6,7 @@
 #include <string>
 
 #include "idl/bounded_string.h"
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 #include "idl/dds.h"
 #include "idl/loss_counter.h"
 #include "test_support.h"

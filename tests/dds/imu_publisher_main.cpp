@@ -7,7 +7,7 @@
 #include <exception>
 #include <string>
 
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 #include "idl/dds.h"
 
 int main(int argc, char** argv) {

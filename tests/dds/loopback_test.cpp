@@ -17,7 +17,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 #include "idl/dds.h"
 #include "idl/loss_counter.h"
 #include "test_support.h"

@@ -10,6 +10,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
+#include "idl/conversions/system_code.h"
 #include "idl/dds_config.h"
 #include "idl/loss_counter.h"
 #include "idl/qos.h"

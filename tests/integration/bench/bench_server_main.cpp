@@ -28,7 +28,7 @@
 #include "clients/sim/scenario_yaml.h"
 #include "clients/sim/simulator.h"
 #include "idl/bounded_string.h"
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 #include "idl/dds.h"
 #include "over_dds/server_process.h"
 #include "server/estimator_codes.h"

@@ -43,7 +43,7 @@ std::map<EstimatorKind, std::vector<StateEstimate>> runSession(VehicleSession& s
     if (before) before(i);
     now += 1ms;
     const LogRecord& r = *arrivals[i].record;
-    std::optional<Rejection> refused;
+    std::optional<Refusal> refused;
     if (const auto* imu = std::get_if<ImuSample>(&r)) refused = session.addImu({arrivals[i].seq, *imu}, now);
     if (const auto* pr = std::get_if<PseudorangeEpoch>(&r)) refused = session.addEpoch({arrivals[i].seq, *pr}, now);
     if (const auto* fix = std::get_if<PositionFix>(&r)) refused = session.addEpoch({arrivals[i].seq, *fix}, now);

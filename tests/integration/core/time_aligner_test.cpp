@@ -3,7 +3,6 @@
 // right code; holds expire only when allowed. Wall time is simulated.
 #include <gtest/gtest.h>
 
-#include "idl/canyon.h"
 #include "server/time_aligner.h"
 
 namespace canyon {
@@ -103,7 +102,7 @@ TEST(TimeAligner, ImuOlderThanWhatWasProcessedIsRefusedAsOutOfOrder) {
   ASSERT_EQ(a.pendingEpochs(), 0u);
   const auto late = a.addImu(imuAt(995 * kMs), now);
   ASSERT_TRUE(late);
-  EXPECT_EQ(late->code, canyon_v1_DIAGNOSTIC_OUT_OF_ORDER);
+  EXPECT_EQ(late->code, RefusalCode::OutOfOrder);
   EXPECT_NE(late->reason.find("0.995"), std::string::npos) << late->reason;
 }
 
@@ -113,17 +112,17 @@ TEST(TimeAligner, RepeatedImuTimeAndRepeatedEpochAreDuplicates) {
   ASSERT_FALSE(a.addImu(imuAt(10 * kMs), now));
   const auto imu = a.addImu(imuAt(10 * kMs), now);
   ASSERT_TRUE(imu);
-  EXPECT_EQ(imu->code, canyon_v1_DIAGNOSTIC_DUPLICATE);
+  EXPECT_EQ(imu->code, RefusalCode::Duplicate);
   ASSERT_FALSE(a.addEpoch(pseudorangesAt(1000 * kMs), now));
   ASSERT_FALSE(a.addEpoch(fixAt(1000 * kMs), now)) << "a fix and a pseudorange epoch may share a time";
   const auto pending_twice = a.addEpoch(pseudorangesAt(1000 * kMs), now);
   ASSERT_TRUE(pending_twice);
-  EXPECT_EQ(pending_twice->code, canyon_v1_DIAGNOSTIC_DUPLICATE);
+  EXPECT_EQ(pending_twice->code, RefusalCode::Duplicate);
   std::vector<AlignedSample> out;
   a.release(now, true, true, out);
   const auto released_twice = a.addEpoch(pseudorangesAt(1000 * kMs), now);
   ASSERT_TRUE(released_twice) << "an epoch already processed is a duplicate too";
-  EXPECT_EQ(released_twice->code, canyon_v1_DIAGNOSTIC_DUPLICATE);
+  EXPECT_EQ(released_twice->code, RefusalCode::Duplicate);
 }
 
 TEST(TimeAligner, HoldExpiresOnlyWhenAllowedAndAfterImuHold) {

@@ -11,7 +11,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 #include "server/estimator_codes.h"
 #include "server_fixture.h"
 #include "solver/evaluation/offline_run.h"

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "idl/bounded_string.h"
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 #include "server_fixture.h"
 #include "support/simulated_drive.h"
 

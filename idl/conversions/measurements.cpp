@@ -1,4 +1,4 @@
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "idl/bounded_string.h"
-#include "idl/codes.h"
+#include "idl/conversions/system_code.h"
 
 // GCC 12 reports -Wmaybe-uninitialized when a disengaged std::optional of a fixed-size Eigen type
 // is moved (its storage is copied bytewise whether engaged or not). The values are never read.

@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "idl/canyon.h"
-#include "idl/decoded.h"
+#include "idl/conversions/decoded.h"
 #include "idl/owned_sample.h"
 
 namespace canyon {

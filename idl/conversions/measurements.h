@@ -14,7 +14,7 @@
 #include <string_view>
 
 #include "idl/canyon.h"
-#include "idl/decoded.h"
+#include "idl/conversions/decoded.h"
 #include "idl/owned_sample.h"
 #include "solver/log/log_format.h"
 #include "solver/measurements.h"

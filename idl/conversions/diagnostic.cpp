@@ -1,4 +1,4 @@
-#include "idl/diagnostic.h"
+#include "idl/conversions/diagnostic.h"
 
 #include "idl/bounded_string.h"
 

@@ -2,7 +2,7 @@
 // Decoded<T>: the outcome of checking and converting one received wire sample into a solver type:
 // the value, or the reason it was rejected with a DIAGNOSTIC_* code. The sample's vehicle id,
 // time and seq are kept either way, so a rejection can be published as a Diagnostic
-// (idl/diagnostic.h) and counted per vehicle.
+// (idl/conversions/diagnostic.h) and counted per vehicle.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>

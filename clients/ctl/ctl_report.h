@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "clients/ctl/control_client.h"
+#include "clients/common/control_client.h"
 #include "clients/ctl/status_query.h"
 
 namespace canyon {

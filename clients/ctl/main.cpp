@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "clients/ctl/control_client.h"
+#include "clients/common/control_client.h"
 #include "clients/ctl/ctl_report.h"
 #include "clients/ctl/status_query.h"
 #include "idl/dds.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "clients/ctl/window_setting.h"
+#include "clients/common/window_setting.h"
 #include "idl/dds.h"
 
 namespace canyon {

@@ -27,8 +27,8 @@
 #include <optional>
 
 #include "clients/common/log_streamer.h"
+#include "clients/common/control_client.h"
 #include "clients/common/progress_meter.h"
-#include "clients/ctl/control_client.h"
 #include "idl/dds.h"
 #include "solver/log/log_reader.h"
 

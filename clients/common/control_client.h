@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "clients/ctl/window_setting.h"
+#include "clients/common/window_setting.h"
 #include "idl/codes.h"
 #include "idl/dds.h"
 

@@ -1,4 +1,4 @@
-#include "clients/ctl/window_setting.h"
+#include "clients/common/window_setting.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "clients/ctl/control_client.h"
+#include "clients/common/control_client.h"
 
 #include <fmt/format.h>
 #include <unistd.h>

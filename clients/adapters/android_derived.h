@@ -85,8 +85,4 @@ std::optional<AndroidGroundTruthData> readAndroidGroundTruth(const std::string& 
                                                              const AndroidGroundTruthOptions& options,
                                                              std::string* why = nullptr);
 
-// GPS time of a UTC instant given as milliseconds since 1970 (leap seconds from 1981 to 2017 are
-// tabulated; nullopt before the GPS epoch).
-std::optional<GpsNanos> gpsTimeFromUnixMillis(std::int64_t unix_millis);
-
 }  // namespace canyon

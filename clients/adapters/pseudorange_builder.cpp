@@ -6,9 +6,9 @@
 #include <cmath>
 #include <set>
 
-#include "clients/adapters/ephemeris_orbit.h"
 #include "clients/adapters/ubx_signals.h"
 #include "solver/geodesy.h"
+#include "solver/gnss/ephemeris_orbit.h"
 #include "solver/gnss/spp.h"
 
 namespace canyon {

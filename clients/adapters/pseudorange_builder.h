@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "clients/adapters/ephemeris_store.h"
-#include "clients/adapters/klobuchar.h"
-#include "clients/adapters/saastamoinen.h"
 #include "clients/adapters/ubx_rawx.h"
+#include "solver/gnss/ephemeris_store.h"
+#include "solver/gnss/klobuchar.h"
+#include "solver/gnss/saastamoinen.h"
 #include "solver/measurements.h"
 
 namespace canyon {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 #include "solver/measurements.h"
 
 namespace canyon {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
 #include "clients/adapters/ubx_payload.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

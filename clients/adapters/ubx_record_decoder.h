@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "clients/adapters/ephemeris_beidou_d1.h"
-#include "clients/adapters/ephemeris_galileo_inav.h"
-#include "clients/adapters/ephemeris_gps_lnav.h"
-#include "clients/adapters/ephemeris_store.h"
-#include "clients/adapters/klobuchar.h"
 #include "clients/adapters/pseudorange_builder.h"
 #include "clients/adapters/ubx_frame.h"
 #include "clients/adapters/ubx_nav_pvt.h"
+#include "solver/gnss/ephemeris_beidou_d1.h"
+#include "solver/gnss/ephemeris_galileo_inav.h"
+#include "solver/gnss/ephemeris_gps_lnav.h"
+#include "solver/gnss/ephemeris_store.h"
+#include "solver/gnss/klobuchar.h"
 #include "solver/log/log_record.h"
 
 namespace canyon {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "solver/gnss/frequencies.h"
 #include "solver/gnss/system.h"
 
 namespace canyon {
@@ -23,9 +24,5 @@ std::string ubxSignalName(std::uint8_t gnss_id, std::uint8_t sig_id);
 // Carrier frequency in Hz; GLONASS FDMA signals use freq_id (0..13, channel k = freq_id - 7).
 // nullopt for an unknown signal.
 std::optional<double> ubxSignalFrequency(std::uint8_t gnss_id, std::uint8_t sig_id, std::uint8_t freq_id = 7);
-
-// Frequencies (Hz) canyon's models refer to.
-constexpr double kFrequencyL1 = 1575.42e6;   // GPS L1, Galileo E1, BeiDou B1C
-constexpr double kFrequencyB1I = 1561.098e6; // BeiDou B1I, the reference of the BeiDou Klobuchar model
 
 }  // namespace canyon

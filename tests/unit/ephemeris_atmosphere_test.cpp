@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
-#include "clients/adapters/klobuchar.h"
-#include "clients/adapters/saastamoinen.h"
 #include "clients/adapters/ubx_signals.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
+#include "solver/gnss/klobuchar.h"
+#include "solver/gnss/saastamoinen.h"
 
 namespace canyon {
 namespace {

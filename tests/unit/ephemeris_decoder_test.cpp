@@ -11,12 +11,12 @@
 #include <iterator>
 #include <random>
 
-#include "clients/adapters/ephemeris_beidou_d1.h"
-#include "clients/adapters/ephemeris_galileo_inav.h"
-#include "clients/adapters/ephemeris_gps_lnav.h"
-#include "clients/adapters/gnss_ephemeris_time.h"
 #include "clients/adapters/ubx_frame.h"
 #include "clients/adapters/ubx_sfrbx.h"
+#include "solver/gnss/ephemeris_beidou_d1.h"
+#include "solver/gnss/ephemeris_galileo_inav.h"
+#include "solver/gnss/ephemeris_gps_lnav.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -1,14 +1,14 @@
 // Satellite position, velocity and clock from broadcast ephemerides (IS-GPS-200 and the BeiDou
 // GEO branch): velocities are the derivative of positions, the relativistic and clock terms follow
 // their formulas, a geostationary BeiDou satellite stays over one point.
-#include "clients/adapters/ephemeris_orbit.h"
+#include "solver/gnss/ephemeris_orbit.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
 #include "solver/geodesy.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -13,7 +13,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
 #include "solver/geodesy.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

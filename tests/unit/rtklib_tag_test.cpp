@@ -6,7 +6,7 @@
 
 #include <cstring>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -11,6 +11,7 @@
 
 #include "clients/adapters/android_derived.h"
 #include "solver/geodesy.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 #include "solver/gnss/spp.h"
 
 namespace canyon {

@@ -7,9 +7,9 @@
 
 #include <cmath>
 
-#include "clients/adapters/ephemeris_orbit.h"
-#include "clients/adapters/gnss_ephemeris_time.h"
 #include "solver/geodesy.h"
+#include "solver/gnss/ephemeris_orbit.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 #include "solver/gnss/pseudorange_model.h"
 #include "solver/gnss/spp.h"
 

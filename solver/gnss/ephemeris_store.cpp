@@ -1,4 +1,4 @@
-#include "clients/adapters/ephemeris_store.h"
+#include "solver/gnss/ephemeris_store.h"
 
 #include <fmt/format.h>
 

@@ -15,8 +15,8 @@
 #include <map>
 #include <optional>
 
-#include "clients/adapters/ephemeris_bits.h"
-#include "clients/adapters/gnss_ephemeris.h"
+#include "solver/gnss/ephemeris_bits.h"
+#include "solver/gnss/gnss_ephemeris.h"
 
 namespace canyon {
 

@@ -45,4 +45,8 @@ std::optional<GpsNanos> gpsTimeFromUtcCalendar(const CalendarTime& c);
 // The calendar date (GPST) of a GPS time, for messages and documentation.
 CalendarTime gpstCalendarOf(GpsNanos t);
 
+// GPS time of a UTC instant given as milliseconds since 1970 (leap seconds from 1981 to 2017 are
+// tabulated; nullopt before the GPS epoch).
+std::optional<GpsNanos> gpsTimeFromUnixMillis(std::int64_t unix_millis);
+
 }  // namespace canyon

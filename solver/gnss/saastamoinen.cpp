@@ -1,4 +1,4 @@
-#include "clients/adapters/saastamoinen.h"
+#include "solver/gnss/saastamoinen.h"
 
 #include <algorithm>
 #include <cmath>

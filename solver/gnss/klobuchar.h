@@ -5,8 +5,8 @@
 // BeiDou B1I); ionosphereDelay() scales it to any carrier by (f_ref / f)^2.
 #include <optional>
 
-#include "clients/adapters/gnss_ephemeris.h"
 #include "solver/geodesy.h"
+#include "solver/gnss/gnss_ephemeris.h"
 
 namespace canyon {
 

@@ -1,10 +1,10 @@
-#include "clients/adapters/ephemeris_gps_lnav.h"
+#include "solver/gnss/ephemeris_gps_lnav.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -1,10 +1,10 @@
-#include "clients/adapters/klobuchar.h"
+#include "solver/gnss/klobuchar.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
-#include "clients/adapters/ubx_signals.h"
+#include "solver/gnss/frequencies.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -1,10 +1,10 @@
-#include "clients/adapters/ephemeris_galileo_inav.h"
+#include "solver/gnss/ephemeris_galileo_inav.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -1,11 +1,11 @@
-#include "clients/adapters/ephemeris_beidou_d1.h"
+#include "solver/gnss/ephemeris_beidou_d1.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "clients/adapters/ephemeris_orbit.h"
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/ephemeris_orbit.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
 namespace canyon {
 namespace {

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "clients/adapters/gnss_ephemeris.h"
+#include "solver/gnss/gnss_ephemeris.h"
 
 namespace canyon {
 

@@ -1,9 +1,9 @@
-#include "clients/adapters/gnss_ephemeris_time.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "clients/adapters/android_derived.h"
 
 namespace canyon {
 namespace {
@@ -109,6 +109,19 @@ CalendarTime gpstCalendarOf(GpsNanos t) {
   c.minute = static_cast<int>((seconds % 3600) / 60);
   c.second = static_cast<double>(seconds % 60) + static_cast<double>(in_day % kNanosPerSecond) * 1e-9;
   return c;
+}
+
+std::optional<GpsNanos> gpsTimeFromUnixMillis(std::int64_t unix_millis) {
+  constexpr std::int64_t kGpsEpochUnixSeconds = 315964800;  // 1980-01-06 00:00:00 UTC
+  // UTC instants (Unix seconds) from which GPS - UTC grew by one more second: 1981-07-01 ... 2017-01-01.
+  static constexpr std::array<std::int64_t, 18> kLeapSecondStarts = {
+      362793600, 394329600, 425865600, 489024000, 567993600, 631152000, 662688000, 709948800, 741484800,
+      773020800, 820454400, 867715200, 915148800, 1136073600, 1230768000, 1341100800, 1435708800, 1483228800};
+  if (unix_millis < kGpsEpochUnixSeconds * 1000) return std::nullopt;
+  const std::int64_t unix_seconds = unix_millis / 1000;
+  const auto leap = std::upper_bound(kLeapSecondStarts.begin(), kLeapSecondStarts.end(), unix_seconds) -
+                    kLeapSecondStarts.begin();
+  return (unix_millis - kGpsEpochUnixSeconds * 1000 + leap * 1000) * 1'000'000;
 }
 
 }  // namespace canyon

@@ -1,4 +1,4 @@
-#include "clients/adapters/ephemeris_orbit.h"
+#include "solver/gnss/ephemeris_orbit.h"
 
 #include <cmath>
 

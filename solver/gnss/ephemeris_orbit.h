@@ -4,7 +4,7 @@
 // geostationary satellites). Positions are ECEF at the given time (the frame of that instant:
 // the caller passes the transmission time, the pseudorange model applies the Earth rotation
 // during the signal's flight).
-#include "clients/adapters/gnss_ephemeris.h"
+#include "solver/gnss/gnss_ephemeris.h"
 
 namespace canyon {
 

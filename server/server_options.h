@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/core/estimator_options.h"
 #include "solver/estimation/estimator.h"
-#include "solver/estimation/estimator_options.h"
 
 namespace canyon {
 

@@ -3,7 +3,7 @@ include(GoogleTest)
 # Unit tests: every tests/unit/*.cpp goes into one GoogleTest binary.
 file(GLOB CANYON_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(canyon_unit_tests ${CANYON_UNIT_TEST_SOURCES})
-target_link_libraries(canyon_unit_tests PRIVATE canyon::solver canyon_adapters GTest::gtest GTest::gtest_main)
+target_link_libraries(canyon_unit_tests PRIVATE canyon::solver canyon::evaluation canyon_adapters GTest::gtest GTest::gtest_main)
 # Test-only programs and libraries from clients/ (simulator) link here when they exist.
 if(TARGET canyon_sim)
   target_link_libraries(canyon_unit_tests PRIVATE canyon_sim)

@@ -4,4 +4,4 @@
 file(GLOB CANYON_ADAPTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(canyon_adapters STATIC ${CANYON_ADAPTER_SOURCES})
 target_include_directories(canyon_adapters PUBLIC ${CANYON_SOURCE_DIR})
-target_link_libraries(canyon_adapters PUBLIC canyon::solver)
+target_link_libraries(canyon_adapters PUBLIC canyon::gnss canyon::log)

@@ -5,7 +5,7 @@ file(GLOB CANYON_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 list(REMOVE_ITEM CANYON_EVAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(canyon_eval STATIC ${CANYON_EVAL_SOURCES})
 target_include_directories(canyon_eval PUBLIC ${CANYON_SOURCE_DIR})
-target_link_libraries(canyon_eval PUBLIC canyon::solver fmt::fmt)
+target_link_libraries(canyon_eval PUBLIC canyon::evaluation fmt::fmt)
 
 # Debian's interpreter, where python3-matplotlib lives (a python3 earlier on PATH may lack it).
 find_program(CANYON_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -9,7 +9,7 @@
 #include <limits>
 #include <map>
 
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/offline_run.h"
 #include "solver/evaluation/recorded_runs.h"

@@ -4,5 +4,5 @@
 # solver; the server and the DDS clients link it.
 file(GLOB CANYON_WIRE_CONVERSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(canyon_wire_conversions STATIC ${CANYON_WIRE_CONVERSION_SOURCES})
-target_link_libraries(canyon_wire_conversions PUBLIC canyon_wire canyon::solver fmt::fmt)
+target_link_libraries(canyon_wire_conversions PUBLIC canyon_wire canyon::gnss canyon::log fmt::fmt)
 set_target_properties(canyon_wire_conversions PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,8 +5,8 @@
 // uses, so EKF and FGO differ only in how they solve.
 #include <vector>
 
-#include "solver/estimation/factor.h"
-#include "solver/estimation/process_model.h"
+#include "solver/core/factor.h"
+#include "solver/core/process_model.h"
 
 namespace canyon {
 

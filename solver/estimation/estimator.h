@@ -13,9 +13,9 @@
 #include <string_view>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/factor.h"
-#include "solver/estimation/process_model.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/factor.h"
+#include "solver/core/process_model.h"
 #include "solver/measurements.h"
 
 namespace canyon {

@@ -12,7 +12,7 @@
 #include <map>
 #include <memory>
 
-#include "solver/estimation/smoother.h"
+#include "solver/core/smoother.h"
 
 namespace canyon {
 

@@ -2,8 +2,8 @@
 // Builds the smoother the options ask for (SmootherOptions::backend).
 #include <memory>
 
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/smoother.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/smoother.h"
 
 namespace canyon {
 

@@ -10,9 +10,9 @@
 #include <map>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/factor.h"
-#include "solver/estimation/smoother.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/factor.h"
+#include "solver/core/smoother.h"
 #include "solver/time.h"
 
 namespace canyon {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "solver/estimation/state_layout.h"
+#include "solver/core/state_layout.h"
 
 namespace canyon {
 namespace {

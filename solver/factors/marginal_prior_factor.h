@@ -2,7 +2,7 @@
 // What remains of the factors on marginalised states: a linear Gaussian factor on the states
 // that stay, fixed at the linearisation point x0 where it was made (Schur complement):
 //   cost = |R (x - x0) + d|^2 / 2,  with R^T R = H_marginal and d = R^-T b_marginal.
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 namespace canyon {
 

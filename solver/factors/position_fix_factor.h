@@ -1,6 +1,6 @@
 #pragma once
 // GNSS position factor (30): e = X - z with covariance (11), (HDOP * s_UERE)^2 I, or the fix's own.
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 #include "solver/measurements.h"
 
 namespace canyon {

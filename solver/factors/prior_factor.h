@@ -1,6 +1,6 @@
 #pragma once
 // Gaussian prior on one whole state: e = x - mean.
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 namespace canyon {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Pseudorange factor (32): e = |SV - X| + sagnac + delta_sys - rho_corrected, one per satellite,
 // sigma^2 from the elevation / C/N0 model (17). Needs a tightly coupled state.
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 #include "solver/measurements.h"
 
 namespace canyon {

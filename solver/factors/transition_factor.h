@@ -2,8 +2,8 @@
 // The motion model (22)-(25), INS factor (26)-(29) and clock random walk between two consecutive
 // states, as one factor built from a ProcessModel: e = x_k - (F x_{k-1} + u), noise diag(sigmas).
 // Linear in both states.
-#include "solver/estimation/factor.h"
-#include "solver/estimation/process_model.h"
+#include "solver/core/factor.h"
+#include "solver/core/process_model.h"
 
 namespace canyon {
 

@@ -6,7 +6,7 @@
 // at the given states. Throws std::invalid_argument("<type> factor on state <key>: <reason>").
 #include <vector>
 
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 namespace canyon {
 

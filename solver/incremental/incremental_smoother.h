@@ -35,8 +35,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/smoother.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/smoother.h"
 #include "solver/incremental/linear_factorization.h"
 
 namespace canyon {

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 namespace canyon {
 

@@ -3,7 +3,7 @@
 // e = [x_1; ...; x_n] - x0 (the keys' states stacked), square-root information W (m x dim), one
 // row per undetermined direction. The incremental smoother adds one when a new state arrives
 // without enough information and reports the directions as rank deficiency.
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 namespace canyon {
 

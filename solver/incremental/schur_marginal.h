@@ -7,7 +7,7 @@
 #include <functional>
 #include <vector>
 
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 namespace canyon {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 
 namespace canyon {
 

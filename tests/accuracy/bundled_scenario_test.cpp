@@ -9,7 +9,7 @@
 
 #include "clients/sim/scenario_yaml.h"
 #include "clients/sim/simulator.h"
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/offline_run.h"
 

@@ -4,7 +4,7 @@
 // 1 Hz epoch (the FGO-TC shape the issue asks for), and the estimator defaults of
 // config/canyon.yaml.
 #include "clients/sim/simulator.h"
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 #include "tc_problem.h"
 
 namespace canyon::bench {

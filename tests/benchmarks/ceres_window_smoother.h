@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "solver/estimation/smoother.h"
+#include "solver/core/smoother.h"
 
 namespace canyon::bench {
 

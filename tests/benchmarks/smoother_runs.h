@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 #include "tc_problem.h"
 
 namespace canyon::bench {

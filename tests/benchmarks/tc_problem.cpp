@@ -4,7 +4,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "solver/estimation/imu_integration.h"
+#include "solver/core/imu_integration.h"
 #include "solver/factors/prior_factor.h"
 #include "solver/factors/pseudorange_factor.h"
 #include "solver/factors/transition_factor.h"

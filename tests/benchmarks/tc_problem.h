@@ -8,9 +8,9 @@
 #include <optional>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/process_model.h"
-#include "solver/estimation/smoother.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/process_model.h"
+#include "solver/core/smoother.h"
 #include "solver/log/log_record.h"
 
 namespace canyon::bench {

@@ -11,7 +11,7 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGE
 
   add_library(canyon_integration_support STATIC support/simulated_drive.cpp)
   target_include_directories(canyon_integration_support PUBLIC ${CANYON_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(canyon_integration_support PUBLIC canyon_sim canyon::solver)
+  target_link_libraries(canyon_integration_support PUBLIC canyon_sim canyon::evaluation)
 
   file(GLOB CANYON_SERVER_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
   add_executable(canyon_server_core_tests ${CANYON_SERVER_CORE_TEST_SOURCES})

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "solver/estimation/process_model.h"
+#include "solver/core/process_model.h"
 #include "solver/factors/marginal_prior_factor.h"
 #include "solver/factors/position_fix_factor.h"
 #include "solver/factors/prior_factor.h"

@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/process_model.h"
-#include "solver/estimation/smoother.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/process_model.h"
+#include "solver/core/smoother.h"
 #include "solver/factors/position_fix_factor.h"
 #include "solver/factors/prior_factor.h"
 #include "solver/factors/pseudorange_factor.h"

@@ -33,7 +33,7 @@ std::vector<T> collect(Reader<T>& reader, const std::function<bool(const std::ve
   return out;
 }
 
-// The estimator state carried by an Estimate or a window state (the layout of solver/estimation/state_layout.h).
+// The estimator state carried by an Estimate or a window state (the layout of solver/core/state_layout.h).
 VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling);
 VecX stateOf(const canyon_v1_WindowState& w, Coupling coupling);  // of a FinalState or SmoothedWindow
 

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "solver/estimation/robust_loss.h"
-#include "solver/estimation/state_layout.h"
+#include "solver/core/robust_loss.h"
+#include "solver/core/state_layout.h"
 
 namespace canyon {
 

@@ -3,9 +3,9 @@
 // paper's motion model (22)-(24) (position, accelerometer bias), INS factor (26)-(29) (velocity),
 // and for tight coupling the clock random walk with drift. The EKF predicts with it and the FGO's
 // transition factor is built from the same object, so the two use one model.
-#include "solver/estimation/estimator_options.h"
-#include "solver/estimation/imu_integration.h"
-#include "solver/estimation/state_layout.h"
+#include "solver/core/estimator_options.h"
+#include "solver/core/imu_integration.h"
+#include "solver/core/state_layout.h"
 
 namespace canyon {
 

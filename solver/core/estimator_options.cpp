@@ -1,4 +1,4 @@
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 #include "solver/time.h"
 
 namespace canyon {

@@ -1,4 +1,4 @@
-#include "solver/estimation/robust_loss.h"
+#include "solver/core/robust_loss.h"
 
 namespace canyon {
 

@@ -1,4 +1,4 @@
-#include "solver/estimation/factor.h"
+#include "solver/core/factor.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -1,4 +1,4 @@
-#include "solver/estimation/imu_integration.h"
+#include "solver/core/imu_integration.h"
 
 #include <algorithm>
 

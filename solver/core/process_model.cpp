@@ -1,4 +1,4 @@
-#include "solver/estimation/process_model.h"
+#include "solver/core/process_model.h"
 
 #include <cmath>
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <string>
 
-#include "solver/estimation/imu_integration.h"
-#include "solver/estimation/robust_loss.h"
+#include "solver/core/imu_integration.h"
+#include "solver/core/robust_loss.h"
 #include "solver/gnss/weighting.h"
 
 namespace canyon {

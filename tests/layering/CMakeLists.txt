@@ -1,0 +1,40 @@
+# layering.rules: the include lines of idl/, solver/, server/, clients/ and the CMake link graph
+# against the layering of docs/architecture.md (tests/layering/layering_rules.py says which layer
+# may use which). The link graph is written when the top directory is done (all targets exist).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+
+function(canyon_write_link_graph)
+  set(lines "")
+  set(dirs ${CANYON_SOURCE_DIR})
+  while(dirs)
+    list(POP_FRONT dirs dir)
+    get_property(sub DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    list(APPEND dirs ${sub})
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(t ${targets})
+      get_target_property(type ${t} TYPE)
+      get_target_property(folder ${t} SOURCE_DIR)
+      file(RELATIVE_PATH folder ${CANYON_SOURCE_DIR} ${folder})
+      set(links "")
+      if(NOT type STREQUAL "INTERFACE_LIBRARY" AND NOT type STREQUAL "UTILITY")
+        get_target_property(direct ${t} LINK_LIBRARIES)
+        if(direct)
+          list(APPEND links ${direct})
+        endif()
+      endif()
+      get_target_property(interface ${t} INTERFACE_LINK_LIBRARIES)
+      if(interface)
+        list(APPEND links ${interface})
+      endif()
+      list(REMOVE_DUPLICATES links)
+      string(APPEND lines "target\t${t}\t${folder}\t${links}\n")
+    endforeach()
+  endwhile()
+  file(WRITE ${CMAKE_BINARY_DIR}/canyon_link_graph.txt "${lines}")
+endfunction()
+cmake_language(DEFER DIRECTORY ${CANYON_SOURCE_DIR} CALL canyon_write_link_graph)
+
+add_test(NAME layering.rules
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering_rules.py
+                 --source ${CANYON_SOURCE_DIR} --link-graph ${CMAKE_BINARY_DIR}/canyon_link_graph.txt)
+set_tests_properties(layering.rules PROPERTIES LABELS layering TIMEOUT 60)

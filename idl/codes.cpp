@@ -5,14 +5,14 @@ namespace canyon::wire {
 namespace {
 constexpr std::string_view kEstimatorNames[] = {"ekf-lc", "ekf-tc", "fgo-lc", "fgo-tc"};
 constexpr std::string_view kCommandNames[] = {"get_window", "set_window", "enable", "disable",
-                                              "reset"};
+                                              "reset",      "get_progress"};
 constexpr int kNumCommands = sizeof(kCommandNames) / sizeof(kCommandNames[0]);
 }  // namespace
 
 // kCommandNames is indexed by command code.
 static_assert(canyon_v1_COMMAND_GET_WINDOW == 0 && canyon_v1_COMMAND_SET_WINDOW == 1 &&
               canyon_v1_COMMAND_ENABLE == 2 && canyon_v1_COMMAND_DISABLE == 3 &&
-              canyon_v1_COMMAND_RESET == 4);
+              canyon_v1_COMMAND_RESET == 4 && canyon_v1_COMMAND_GET_PROGRESS == 5);
 
 std::string_view estimatorName(Estimator e) { return kEstimatorNames[code(e)]; }
 

@@ -21,6 +21,8 @@ enum class Estimator : std::uint8_t {
 inline constexpr Estimator kAllEstimators[] = {Estimator::EkfLc, Estimator::EkfTc, Estimator::FgoLc,
                                                Estimator::FgoTc};
 inline std::uint8_t code(Estimator e) { return static_cast<std::uint8_t>(e); }
+// The EKFs filter: they have no window (their window fields are 0 on the wire).
+inline bool isFilter(Estimator e) { return e == Estimator::EkfLc || e == Estimator::EkfTc; }
 std::string_view estimatorName(Estimator e);  // "ekf-lc", "ekf-tc", "fgo-lc", "fgo-tc"
 std::optional<Estimator> estimatorFromName(std::string_view name);
 std::optional<Estimator> estimatorFromCode(std::uint8_t code);  // not ESTIMATOR_ALL
@@ -31,9 +33,10 @@ enum class Command : std::uint8_t {
   Enable = canyon_v1_COMMAND_ENABLE,
   Disable = canyon_v1_COMMAND_DISABLE,
   Reset = canyon_v1_COMMAND_RESET,
+  GetProgress = canyon_v1_COMMAND_GET_PROGRESS,
 };
 inline std::uint8_t code(Command c) { return static_cast<std::uint8_t>(c); }
-std::string_view commandName(Command c);  // "get_window", "set_window", "enable", "disable", "reset"
+std::string_view commandName(Command c);  // "get_window", "set_window", "enable", "disable", "reset", "get_progress"
 std::optional<Command> commandFromName(std::string_view name);
 std::optional<Command> commandFromCode(std::uint8_t code);
 

@@ -8,7 +8,8 @@
 
 namespace canyon {
 
-enum class ControlCommand { GetWindow, SetWindow, Enable, Disable, Reset };
+// GetProgress: the vehicle's newest processed epoch (replay --resume); changes nothing, like GetWindow.
+enum class ControlCommand { GetWindow, SetWindow, Enable, Disable, Reset, GetProgress };
 
 struct ControlOrder {
   ControlCommand command = ControlCommand::GetWindow;

@@ -17,6 +17,7 @@
 #include "idl/dds_config.h"
 #include "server/server.h"
 #include "server/server_options.h"
+#include "solver/window.h"
 
 namespace {
 
@@ -104,7 +105,11 @@ int main(int argc, char** argv) {
     if (!config_path.empty()) options = loadServerOptions(config_path);
     if (!estimator_config.empty()) options.estimator_config = estimator_config;
     if (!window_text.empty()) {
-      if (!parseWindowText(window_text)) throw std::runtime_error("--window: expected seconds >= 0 or 'batch'");
+      try {
+        Window::parse(window_text);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string("--window: ") + e.what());
+      }
       overrides.push_back("smoother.window=" + window_text);
     }
     if (retention >= 0) overrides.push_back("retention_s=" + std::to_string(retention));

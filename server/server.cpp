@@ -13,6 +13,7 @@
 #include "idl/conversions/diagnostic.h"
 #include "idl/conversions/measurements.h"
 #include "idl/conversions/refusal_code.h"
+#include "idl/conversions/window.h"
 #include "server/estimator_codes.h"
 #include "server/memory_usage.h"
 #include "server/wire_outputs.h"
@@ -56,11 +57,10 @@ ControlCommand controlCommandOf(wire::Command c) {
     case wire::Command::Enable: return ControlCommand::Enable;
     case wire::Command::Disable: return ControlCommand::Disable;
     case wire::Command::Reset: return ControlCommand::Reset;
+    case wire::Command::GetProgress: return ControlCommand::GetProgress;
   }
   return ControlCommand::GetWindow;
 }
-
-std::string windowText(double seconds) { return std::isinf(seconds) ? std::string("batch") : fmt::format("{} s", seconds); }
 
 }  // namespace
 
@@ -336,7 +336,7 @@ void Server::takeControl() {
       problem = "vehicle_id is empty";
     } else if (!command) {
       code = canyon_v1_DIAGNOSTIC_UNKNOWN_CODE;
-      problem = fmt::format("unknown command code {} (get_window 0, set_window 1, enable 2, disable 3, reset 4)",
+      problem = fmt::format("unknown command code {} (get_window 0, set_window 1, enable 2, disable 3, reset 4, get_progress 5)",
                             int{req.command});
     } else if (req.estimator != canyon_v1_ESTIMATOR_ALL && !order.estimator) {
       code = canyon_v1_DIAGNOSTIC_UNKNOWN_CODE;
@@ -361,8 +361,9 @@ void Server::takeControl() {
       publishRetired(*v, v->session.takeRetired());
       reply->ok = outcome.ok;
       copyTruncated(reply->reason, outcome.reason);
-      reply->batch = std::isinf(outcome.window_s);
-      reply->window_s = reply->batch ? 0.0 : outcome.window_s;
+      const wire::WireWindow window = wire::windowToWire(Window::ofSeconds(outcome.window_s));
+      reply->batch = window.batch;
+      reply->window_s = window.window_s;
       reply->enabled = outcome.enabled;
       reply->time_ns = v->session.newestEpochTime();
       if (!outcome.ok) {
@@ -371,7 +372,7 @@ void Server::takeControl() {
       } else {
         spdlog::info("vehicle '{}': {} {} -> window {}, {}", id, wire::commandName(*command),
                      order.estimator ? std::string(estimatorName(*order.estimator)) : std::string("all"),
-                     windowText(outcome.window_s), outcome.enabled ? "enabled" : "disabled");
+                     Window::ofSeconds(outcome.window_s).label(), outcome.enabled ? "enabled" : "disabled");
       }
     } else {
       reply->ok = false;
@@ -382,8 +383,9 @@ void Server::takeControl() {
         ControlOrder get;
         get.estimator = order.estimator;
         const ControlOutcome now = v->session.control(get);
-        reply->batch = std::isinf(now.window_s);
-        reply->window_s = reply->batch ? 0.0 : now.window_s;
+        const wire::WireWindow window = wire::windowToWire(Window::ofSeconds(now.window_s));
+        reply->batch = window.batch;
+        reply->window_s = window.window_s;
         reply->enabled = now.enabled;
         reply->time_ns = v->session.newestEpochTime();
       }
@@ -420,8 +422,11 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
       canyon_v1_EstimatorStatus& e = status->estimators._buffer[i];
       e.estimator = wireEstimatorCode(states[i].kind);
       e.enabled = states[i].enabled;
-      e.batch = isFactorGraph(states[i].kind) && std::isinf(states[i].window_s);
-      e.window_s = e.batch ? 0.0 : states[i].window_s;
+      // A filter has no window: its fields stay batch = false, window_s = 0.
+      const wire::WireWindow window =
+          isFactorGraph(states[i].kind) ? wire::windowToWire(Window::ofSeconds(states[i].window_s)) : wire::WireWindow{};
+      e.batch = window.batch;
+      e.window_s = window.window_s;
       e.states = static_cast<std::uint32_t>(states[i].states);
       e.factors = static_cast<std::uint32_t>(states[i].factors);
       e.updates = states[i].updates;

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solver/window.h"
+
 namespace canyon {
 namespace {
 
@@ -77,14 +79,11 @@ std::string readFile(const std::string& path) {
 }  // namespace
 
 std::optional<double> parseWindowText(const std::string& text) {
-  if (text == "batch") return std::numeric_limits<double>::infinity();
   try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v) && v >= 0) return v;
-  } catch (const std::exception&) {
+    return Window::parse(text).seconds();
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
   }
-  return std::nullopt;
 }
 
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names) {
@@ -220,10 +219,6 @@ std::string validateServerOptions(const ServerOptions& o) {
 namespace canyon {
 namespace {
 
-std::string windowLabel(double seconds) {
-  return std::isinf(seconds) ? std::string("batch") : std::to_string(seconds);
-}
-
 std::string estimatorNames(const std::vector<EstimatorKind>& kinds) {
   std::string out;
   for (EstimatorKind k : kinds) out += (out.empty() ? "" : ",") + std::string(estimatorName(k));
@@ -239,7 +234,7 @@ std::string describeServerOptions(const ServerOptions& o) {
     << "server_id: \"" << o.server_id << "\"\n"
     << "estimators: [" << estimatorNames(o.estimators) << "]\n"
     << "estimator_config: \"" << o.estimator_config << "\"\n"
-    << "  # in force: smoother.window " << windowLabel(o.estimator.smoother.window_s) << ", retention_s "
+    << "  # in force: smoother.window " << Window::ofSeconds(o.estimator.smoother.window_s).label() << ", retention_s "
     << o.estimator.retention_s << ", gnss.s_uere " << o.estimator.gnss.s_uere << ", backend "
     << (o.estimator.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference") << "\n"
     << "max_vehicles: " << o.max_vehicles << "\n"
@@ -257,7 +252,7 @@ std::string describeServerOptions(const ServerOptions& o) {
 
 std::string describeServerOptionsInline(const ServerOptions& o) {
   std::ostringstream s;
-  s << "estimators " << estimatorNames(o.estimators) << ", window " << windowLabel(o.estimator.smoother.window_s)
+  s << "estimators " << estimatorNames(o.estimators) << ", window " << Window::ofSeconds(o.estimator.smoother.window_s).label()
     << ", retention " << o.estimator.retention_s << " s, "
     << (o.estimator_config.empty() ? std::string("built-in estimator defaults") : "estimator config " + o.estimator_config)
     << ", max " << o.max_vehicles << " vehicles, IMU hold " << o.alignment.imu_hold_s << " s, reorder window "

@@ -62,7 +62,8 @@ std::string validateServerOptions(const ServerOptions& options);
 // "ekf-lc,fgo-tc" -> kinds; throws std::runtime_error naming an unknown name or a repeat.
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names);
 
-// Seconds or "batch" -> seconds (infinity for batch); nullopt when it is neither (or negative).
+// Window::parse (solver/window.h) as the smoothers' seconds (infinity for batch); nullopt when the
+// text is no window.
 std::optional<double> parseWindowText(const std::string& text);
 
 }  // namespace canyon

@@ -150,6 +150,7 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
   }
   switch (order.command) {
     case ControlCommand::GetWindow:
+    case ControlCommand::GetProgress:
       break;
     case ControlCommand::SetWindow: {
       if (std::isnan(order.window_s) || order.window_s < 0)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "idl/bounded_string.h"
+#include "idl/conversions/window.h"
 
 namespace canyon {
 namespace {
@@ -31,7 +32,7 @@ std::string estimatorLabel(std::uint8_t code) {
 
 }  // namespace
 
-bool ControlOutcome::allOk() const {
+bool ControlExchange::allOk() const {
   if (result != Result::Answered || answers.empty()) return false;
   for (const ControlAnswer& a : answers)
     if (!a.ok) return false;
@@ -59,8 +60,8 @@ ControlClient::ControlClient(const Participant& participant, ControlClientOption
   if (options_.client_id.empty()) options_.client_id = defaultClientId();
 }
 
-ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command command,
-                                   std::optional<WindowSetting> window) {
+ControlExchange ControlClient::send(const ControlTarget& target, wire::Command command,
+                                   std::optional<Window> window) {
   if (command == wire::Command::SetWindow && !window)
     throw std::invalid_argument("set_window needs a window (seconds or batch)");
   OwnedSample<canyon_v1_ControlRequest> request;
@@ -68,7 +69,7 @@ ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command co
     throw std::invalid_argument(fmt::format("vehicle id '{}': must be 1..32 characters", target.vehicle_id));
   if (!copyBounded(request->client_id, options_.client_id))
     throw std::invalid_argument(fmt::format("client id '{}': must be at most 64 characters", options_.client_id));
-  ControlOutcome outcome;
+  ControlExchange outcome;
   outcome.request_id = next_request_id_++;
   request->time_ns = gpsNowNanos();
   request->seq = seq_++;
@@ -76,15 +77,16 @@ ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command co
   request->estimator = target.estimator ? wire::code(*target.estimator) : canyon_v1_ESTIMATOR_ALL;
   request->command = wire::code(command);
   if (window) {
-    request->batch = window->batch;
-    request->window_s = window->batch ? 0 : window->seconds;
+    const wire::WireWindow w = wire::windowToWire(*window);
+    request->batch = w.batch;
+    request->window_s = w.window_s;
   }
 
   const auto deadline = Clock::now() + options_.timeout;
   const auto left = [&] { return std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()); };
   // Both directions must be matched: a request or reply sent before its match is not delivered.
   if (!requests_.waitForMatch(left()) || !replies_.waitForMatch(left())) {
-    outcome.result = ControlOutcome::Result::NoServer;
+    outcome.result = ControlExchange::Result::NoServer;
     return outcome;
   }
   requests_.write(request);
@@ -118,18 +120,18 @@ ControlOutcome ControlClient::send(const ControlTarget& target, wire::Command co
       answer.estimator = estimatorLabel(reply.estimator);
       answer.ok = reply.ok;
       answer.reason = std::string(boundedView(reply.reason));
-      answer.window = WindowSetting{reply.batch, reply.window_s};
+      answer.window = wire::windowOf(reply.estimator, reply.batch, reply.window_s);
       answer.enabled = reply.enabled;
       answer.time_ns = reply.time_ns;
       outcome.answers.push_back(std::move(answer));
       answered.insert(reply.estimator);
     }
     if (outcome.answers.empty()) continue;
-    outcome.result = ControlOutcome::Result::Answered;
+    outcome.result = ControlExchange::Result::Answered;
     if (target.estimator || answered.count(canyon_v1_ESTIMATOR_ALL) || answered.size() >= 4) break;
     if (!batch.empty()) settle_until = Clock::now() + options_.settle;
   }
-  if (outcome.answers.empty()) outcome.result = ControlOutcome::Result::NoReply;
+  if (outcome.answers.empty()) outcome.result = ControlExchange::Result::NoReply;
   return outcome;
 }
 

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "clients/common/window_setting.h"
 #include "idl/codes.h"
 #include "idl/dds.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -46,12 +46,13 @@ struct ControlAnswer {
   std::string estimator;  // "ekf-lc" ... "fgo-tc", "all", or "code N" for an unknown code
   bool ok = false;
   std::string reason;     // the server's, when !ok
-  WindowSetting window;   // in force after the request
+  std::optional<Window> window;  // in force after the request; nullopt for a filter (EKF), which has none
   bool enabled = false;
   std::int64_t time_ns = 0;  // the server's newest processed epoch of the vehicle (0: none yet)
 };
 
-struct ControlOutcome {
+// One request and the replies it got (or why none came).
+struct ControlExchange {
   enum class Result { Answered, NoServer, NoReply };
   Result result = Result::NoReply;
   std::uint64_t request_id = 0;
@@ -66,8 +67,8 @@ class ControlClient {
 
   // Throws std::invalid_argument for a vehicle id that does not fit the wire (empty, > 32
   // characters) or a set_window without a window; DdsError when DDS fails.
-  ControlOutcome send(const ControlTarget& target, wire::Command command,
-                      std::optional<WindowSetting> window = std::nullopt);
+  ControlExchange send(const ControlTarget& target, wire::Command command,
+                      std::optional<Window> window = std::nullopt);
 
  private:
   ControlClientOptions options_;

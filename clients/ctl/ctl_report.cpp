@@ -9,18 +9,22 @@
 namespace canyon {
 namespace {
 
-const char* resultName(ControlOutcome::Result r) {
+const char* resultName(ControlExchange::Result r) {
   switch (r) {
-    case ControlOutcome::Result::Answered: return "answered";
-    case ControlOutcome::Result::NoServer: return "no_server";
-    case ControlOutcome::Result::NoReply: return "no_reply";
+    case ControlExchange::Result::Answered: return "answered";
+    case ControlExchange::Result::NoServer: return "no_server";
+    case ControlExchange::Result::NoReply: return "no_reply";
   }
   return "unknown";
 }
 
-std::string windowJson(const WindowSetting& w) {
-  return fmt::format("\"window_s\":{},\"batch\":{}", w.batch ? "null" : jsonNumber(w.seconds), w.batch);
+// A filter has no window: both keys null.
+std::string windowJson(const std::optional<Window>& w) {
+  if (!w) return "\"window_s\":null,\"batch\":null";
+  return fmt::format("\"window_s\":{},\"batch\":{}", w->isBatch() ? "null" : jsonNumber(w->seconds()), w->isBatch());
 }
+
+std::string windowCell(const std::optional<Window>& w) { return w ? w->label() : std::string("-"); }
 
 std::string countsJson(const TopicCountsView& c) {
   return fmt::format("{{\"received\":{},\"rejected\":{},\"lost\":{}}}", c.received, c.rejected, c.lost);
@@ -34,18 +38,18 @@ bool selected(const EstimatorStatusView& e, const std::string& estimator) {
 
 }  // namespace
 
-std::string controlTable(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome) {
+std::string controlTable(const std::string& command, const ControlTarget& target, const ControlExchange& outcome) {
   std::string out;
-  if (outcome.result != ControlOutcome::Result::Answered) return out;
+  if (outcome.result != ControlExchange::Result::Answered) return out;
   out += fmt::format("{} for vehicle {} (request {})\n", command, target.vehicle_id, outcome.request_id);
   out += fmt::format("  {:<9} {:<8} {:<10} {:<8} {}\n", "estimator", "result", "window", "enabled", "reason");
   for (const ControlAnswer& a : outcome.answers)
     out += fmt::format("  {:<9} {:<8} {:<10} {:<8} {}\n", a.estimator, a.ok ? "ok" : "refused",
-                       describeWindow(a.window), a.enabled ? "yes" : "no", a.reason);
+                       windowCell(a.window), a.enabled ? "yes" : "no", a.reason);
   return out;
 }
 
-std::string controlJson(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome) {
+std::string controlJson(const std::string& command, const ControlTarget& target, const ControlExchange& outcome) {
   std::string replies;
   for (const ControlAnswer& a : outcome.answers) {
     if (!replies.empty()) replies += ",";
@@ -67,7 +71,7 @@ std::string statusTable(const std::vector<StatusView>& statuses, const std::stri
     for (const EstimatorStatusView& e : s.estimators) {
       if (!selected(e, estimator)) continue;
       out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}\n", e.estimator,
-                         e.enabled ? "yes" : "no", describeWindow(e.window), e.states, e.factors, e.updates,
+                         e.enabled ? "yes" : "no", windowCell(e.window), e.states, e.factors, e.updates,
                          e.latency_p50_us, e.latency_p99_us);
     }
     out += fmt::format("  {:<18} {:>10} {:>10} {:>10}\n", "input topic", "received", "rejected", "lost");

@@ -9,7 +9,8 @@
 //   "memory_bytes":...,"estimators":[{"estimator","enabled","window_s","batch","states","factors",
 //   "updates","latency_p50_us","latency_p99_us"}],"imu":{"received","rejected","lost"},
 //   "pseudorange_epoch":{...},"position_fix":{...}}]}
-// A batch window prints as window_s null and batch true.
+// A batch window prints as window_s null and batch true; an EKF (no window) as both null, and as
+// "-" in the tables.
 #include <string>
 #include <vector>
 
@@ -18,8 +19,8 @@
 
 namespace canyon {
 
-std::string controlTable(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome);
-std::string controlJson(const std::string& command, const ControlTarget& target, const ControlOutcome& outcome);
+std::string controlTable(const std::string& command, const ControlTarget& target, const ControlExchange& outcome);
+std::string controlJson(const std::string& command, const ControlTarget& target, const ControlExchange& outcome);
 
 // `estimator`: only rows of that estimator ("all": every row).
 std::string statusTable(const std::vector<StatusView>& statuses, const std::string& estimator);

@@ -24,7 +24,9 @@ constexpr int kExitUsage = 2;      // bad command line
 constexpr int kExitNoAnswer = 3;   // no server matched, or no reply / status before --timeout
 constexpr int kExitDdsError = 4;   // DDS could not be set up
 
+// stdout first: a message must not land inside the table or JSON already written.
 int fail(int code, const std::string& message) {
+  std::cout.flush();
   std::cerr << "canyon-ctl: " << message << "\n";
   return code;
 }
@@ -80,18 +82,21 @@ int main(int argc, char** argv) {
   }
   const std::string command = app.get_subcommands().front()->get_name();
 
-  std::optional<WindowSetting> window;
+  std::optional<Window> window;
   if (command == "set-window") {
-    window = parseWindowSetting(window_text);
-    if (!window) return fail(kExitUsage, fmt::format("set-window: '{}' is not a window: give seconds >= 0 or 'batch'",
-                                                     window_text));
+    try {
+      window = Window::parse(window_text);
+    } catch (const std::invalid_argument& e) {
+      return fail(kExitUsage, std::string("set-window: ") + e.what());
+    }
   }
   if (command != "status" && vehicle.empty()) return fail(kExitUsage, command + ": --vehicle is required");
   if (vehicle.size() > 32) return fail(kExitUsage, fmt::format("--vehicle '{}': longer than 32 characters", vehicle));
   const auto timeout = std::chrono::milliseconds(static_cast<long long>(std::ceil(timeout_s * 1000)));
 
   try {
-    std::cerr << ensureDdsConfig() << "\n";
+    std::cout.flush();
+    std::cerr << ensureDdsConfig() << std::endl;
     Participant participant(static_cast<dds_domainid_t>(domain));
     QosOptions qos;
     qos.partition = partition;
@@ -120,21 +125,21 @@ int main(int argc, char** argv) {
                                                                    {"enable", wire::Command::Enable},
                                                                    {"disable", wire::Command::Disable},
                                                                    {"reset", wire::Command::Reset}};
-    const ControlOutcome outcome = client.send(target, kCommands.at(command), window);
+    const ControlExchange outcome = client.send(target, kCommands.at(command), window);
     if (json) std::cout << controlJson(command, target, outcome);
     switch (outcome.result) {
-      case ControlOutcome::Result::NoServer:
+      case ControlExchange::Result::NoServer:
         return fail(kExitNoAnswer, fmt::format("{}: no canyon-server matched within {} s on DDS domain {}", command,
                                                timeout_s, domain));
-      case ControlOutcome::Result::NoReply:
+      case ControlExchange::Result::NoReply:
         return fail(kExitNoAnswer, fmt::format("{}: a server is there but did not answer within {} s", command,
                                                timeout_s));
-      case ControlOutcome::Result::Answered: break;
+      case ControlExchange::Result::Answered: break;
     }
     if (!json) std::cout << controlTable(command, target, outcome);
     if (!outcome.allOk()) {
       for (const ControlAnswer& a : outcome.answers)
-        if (!a.ok) std::cerr << "canyon-ctl: " << command << " refused for " << a.estimator << ": " << a.reason << "\n";
+        if (!a.ok) fail(kExitRefused, command + " refused for " + a.estimator + ": " + a.reason);
       return kExitRefused;
     }
     return kExitOk;

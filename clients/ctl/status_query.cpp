@@ -7,6 +7,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
+#include "idl/conversions/window.h"
 
 namespace canyon {
 namespace {
@@ -31,7 +32,7 @@ StatusView statusView(const canyon_v1_Status& status) {
     const auto known = wire::estimatorFromCode(e.estimator);
     row.estimator = known ? std::string(wire::estimatorName(*known)) : fmt::format("code {}", e.estimator);
     row.enabled = e.enabled;
-    row.window = WindowSetting{e.batch, e.window_s};
+    row.window = wire::windowOf(e.estimator, e.batch, e.window_s);
     row.states = e.states;
     row.factors = e.factors;
     row.updates = e.updates;

@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "clients/common/window_setting.h"
 #include "idl/dds.h"
+#include "solver/window.h"
 
 namespace canyon {
 
 struct EstimatorStatusView {
   std::string estimator;  // "ekf-lc" ... or "code N"
   bool enabled = false;
-  WindowSetting window;
+  std::optional<Window> window;  // nullopt for a filter (EKF), which has none
   std::uint64_t states = 0, factors = 0, updates = 0;
   double latency_p50_us = 0, latency_p99_us = 0;
 };

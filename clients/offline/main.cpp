@@ -15,21 +15,7 @@
 #include "solver/evaluation/recorded_runs.h"
 #include "solver/evaluation/recording_writer.h"
 #include "solver/log/log_reader.h"
-
-namespace {
-
-std::optional<double> parseWindow(const std::string& text) {
-  if (text == "batch") return std::numeric_limits<double>::infinity();
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && v >= 0) return v;
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
-
-}  // namespace
+#include "solver/window.h"
 
 int main(int argc, char** argv) {
   using namespace canyon;
@@ -69,17 +55,24 @@ int main(int argc, char** argv) {
     }
   }
   if (!window_text.empty()) {
-    run_options.window_s = parseWindow(window_text);
-    if (!run_options.window_s) { std::cerr << "canyon-offline: --window: expected seconds >= 0 or 'batch'\n"; return 2; }
+    try {
+      run_options.window_s = Window::parse(window_text).seconds();
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "canyon-offline: --window: " << e.what() << "\n";
+      return 2;
+    }
   }
   std::vector<double> sweep;
   if (!sweep_text.empty()) {
     std::stringstream ss(sweep_text);
     std::string item;
     while (std::getline(ss, item, ',')) {
-      const auto w = parseWindow(item);
-      if (!w) { std::cerr << "canyon-offline: --sweep: '" << item << "' is not seconds >= 0 or 'batch'\n"; return 2; }
-      sweep.push_back(*w);
+      try {
+        sweep.push_back(Window::parse(item).seconds());
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "canyon-offline: --sweep: " << e.what() << "\n";
+        return 2;
+      }
     }
   }
 

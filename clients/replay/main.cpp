@@ -10,7 +10,7 @@
 //   5  interrupted (SIGINT/SIGTERM) before the end
 // --live publishes records as they arrive on stdin or a FIFO (a receiver adapter such as
 // canyon-ubx2log --stream writing into it), flow-controlled by the acks like a file.
-// --resume asks the server (a get-window control request) for the newest epoch it processed of
+// --resume asks the server (a get_progress control request) for the newest epoch it processed of
 // the vehicle and starts at the epoch after it: a replay killed mid-stream and started again
 // neither loses nor repeats an epoch. An epoch that was sent but still waited for its IMU in the
 // server is sent again and rejected there as a duplicate (one diagnostic, nothing counted twice).
@@ -26,8 +26,8 @@
 #include <iostream>
 #include <optional>
 
-#include "clients/common/log_streamer.h"
 #include "clients/common/control_client.h"
+#include "clients/common/log_streamer.h"
 #include "clients/common/progress_meter.h"
 #include "idl/dds.h"
 #include "solver/log/log_reader.h"
@@ -54,8 +54,8 @@ std::optional<std::size_t> resumeEpoch(const canyon::Participant& participant, c
   options.qos = qos;
   options.settle = std::chrono::milliseconds(0);
   ControlClient client(participant, options);
-  const ControlOutcome outcome = client.send(ControlTarget{vehicle, std::nullopt}, wire::Command::GetWindow);
-  if (outcome.result != ControlOutcome::Result::Answered) {
+  const ControlExchange outcome = client.send(ControlTarget{vehicle, std::nullopt}, wire::Command::GetProgress);
+  if (outcome.result != ControlExchange::Result::Answered) {
     std::cerr << fmt::format("canyon-replay: --resume: no canyon-server answered for vehicle '{}' within {} s\n",
                              vehicle, timeout.count() / 1000.0);
     return std::nullopt;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solver/window.h"
+
 namespace canyon {
 namespace {
 
@@ -144,16 +146,10 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     Section s(top.child("smoother"), "smoother.", source);
     const std::string window = s.text("window");
     if (!window.empty()) {
-      if (window == "batch") {
-        o.smoother.window_s = std::numeric_limits<double>::infinity();
-      } else {
-        try {
-          size_t used = 0;
-          o.smoother.window_s = std::stod(window, &used);
-          if (used != window.size() || !(o.smoother.window_s >= 0)) throw std::invalid_argument(window);
-        } catch (const std::exception&) {
-          s.fail("smoother.window", "must be a number of seconds >= 0 or \"batch\"");
-        }
+      try {
+        o.smoother.window_s = Window::parse(window).seconds();
+      } catch (const std::invalid_argument&) {
+        s.fail("smoother.window", "must be a number of seconds >= 0 or \"batch\"");
       }
     }
     const std::string backend = s.text("backend");

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "solver/window.h"
+
 namespace canyon {
 
 ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTruth>& truth, EstimateKind kind,
@@ -20,8 +22,8 @@ ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTr
 }
 
 std::string windowLabel(double window_s) {
-  if (!std::isfinite(window_s)) return "batch";
-  return fmt::format("{:g} s", window_s);
+  if (!std::isfinite(window_s)) return "batch";  // recordings may hold NaN or -infinity for batch
+  return Window::ofSeconds(window_s).label();
 }
 
 std::string formatComparison(const std::string& title, const std::vector<ComparisonColumn>& columns) {

@@ -37,13 +37,13 @@ TEST(WireCodes, EstimatorNamesAndCodesRoundTrip) {
 }
 
 TEST(WireCodes, CommandNamesAndCodesRoundTrip) {
-  for (std::uint8_t c = 0; c <= canyon_v1_COMMAND_RESET; ++c) {
+  for (std::uint8_t c = 0; c <= canyon_v1_COMMAND_GET_PROGRESS; ++c) {
     const auto command = wire::commandFromCode(c);
     ASSERT_TRUE(command.has_value()) << int(c);
     EXPECT_EQ(wire::commandFromName(wire::commandName(*command)), command);
   }
   EXPECT_EQ(wire::commandFromName("set_window"), wire::Command::SetWindow);
-  EXPECT_FALSE(wire::commandFromCode(canyon_v1_COMMAND_RESET + 1).has_value());
+  EXPECT_FALSE(wire::commandFromCode(canyon_v1_COMMAND_GET_PROGRESS + 1).has_value());
 }
 
 TEST(BoundedString, CopiesWhatFitsAndRefusesWhatDoesNot) {

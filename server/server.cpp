@@ -14,6 +14,7 @@
 #include "idl/conversions/measurements.h"
 #include "idl/conversions/refusal_code.h"
 #include "idl/conversions/window.h"
+#include "server/control_wire.h"
 #include "server/estimator_codes.h"
 #include "server/memory_usage.h"
 #include "server/wire_outputs.h"
@@ -26,7 +27,6 @@ namespace {
 constexpr std::size_t kImuBatch = 2048;
 constexpr std::size_t kEpochBatch = 64;
 constexpr std::size_t kControlBatch = 64;
-constexpr std::size_t kRememberedClients = 256;
 // A reader that stays full must not stall the server: acks and replies give up after this.
 constexpr std::chrono::milliseconds kControlWriteBlocking{1000};
 
@@ -48,18 +48,6 @@ std::string defaultServerId() {
   std::string id = fmt::format("canyon-server-{}-{}", host, ::getpid());
   if (id.size() > 64) id = fmt::format("canyon-server-{}", ::getpid());
   return id;
-}
-
-ControlCommand controlCommandOf(wire::Command c) {
-  switch (c) {
-    case wire::Command::GetWindow: return ControlCommand::GetWindow;
-    case wire::Command::SetWindow: return ControlCommand::SetWindow;
-    case wire::Command::Enable: return ControlCommand::Enable;
-    case wire::Command::Disable: return ControlCommand::Disable;
-    case wire::Command::Reset: return ControlCommand::Reset;
-    case wire::Command::GetProgress: return ControlCommand::GetProgress;
-  }
-  return ControlCommand::GetWindow;
 }
 
 }  // namespace
@@ -173,81 +161,54 @@ void Server::writeOrCount(W& writer, const S& sample) {
   }
 }
 
-bool Server::takeImu(Clock::time_point now) {
-  SampleBatch<canyon_v1_ImuSample> batch = imu_reader_.take(kImuBatch);
+// One input topic: take a bounded batch, decode each sample, find (or open) its vehicle's session,
+// hand the sample over; whatever is refused gets a Diagnostic, and a refused GNSS sample its
+// EpochAck (used = false) so that replay's flow control moves on.
+template <class Sample, class Add>
+bool Server::takeInput(Reader<Sample>& reader, std::size_t max_samples, const char* topic, std::uint64_t& received,
+                       TopicCounts Vehicle::*counts, std::optional<GnssSource> acked_as, Add add) {
+  SampleBatch<Sample> batch = reader.take(max_samples);
   for (std::size_t i = 0; i < batch.size(); ++i) {
-    const canyon_v1_ImuSample& s = batch[i];
+    const Sample& s = batch[i];
     const std::string id(boundedView(s.vehicle_id));
-    ++totals_.imu_received;
-    Decoded<ImuSample> imu = fromWire(s);
-    Vehicle* v = vehicleFor(id, topics::kImu, imu.header());
-    if (v) totals_.lost += v->imu.loss.observe(batch.info(i).publication_handle, id, s.seq);
-    if (!imu) {
-      if (v) ++v->imu.rejected;
-      diagnose(v, topics::kImu, imu.header(), imu.code(), imu.reason());
-      continue;
+    ++received;
+    auto decoded = fromWire(s);
+    Vehicle* v = vehicleFor(id, topic, decoded.header());
+    if (v) totals_.lost += (v->*counts).loss.observe(batch.info(i).publication_handle, id, s.seq);
+    std::optional<Refusal> refused;
+    if (!decoded) {
+      diagnose(v, topic, decoded.header(), decoded.code(), decoded.reason());
+    } else if (v) {
+      refused = add(v->session, s.seq, std::move(decoded).value());
+      if (refused) diagnose(v, topic, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(refused->code), refused->reason);
     }
-    if (!v) continue;
-    if (auto why = v->session.addImu(SequencedImu{s.seq, std::move(imu).value()}, now)) {
-      ++v->imu.rejected;
-      diagnose(v, topics::kImu, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(why->code), why->reason);
+    if (v && (!decoded || refused)) {
+      ++(v->*counts).rejected;
+      if (acked_as) acknowledge(*v, *acked_as, s.seq, s.time_ns, false);
     }
   }
-  return batch.size() < kImuBatch;
+  return batch.size() < max_samples;
+}
+
+bool Server::takeImu(Clock::time_point now) {
+  return takeInput(imu_reader_, kImuBatch, topics::kImu, totals_.imu_received, &Vehicle::imu, std::nullopt,
+                   [now](VehicleSession& session, std::uint64_t seq, ImuSample imu) {
+                     return session.addImu(SequencedImu{seq, std::move(imu)}, now);
+                   });
 }
 
 bool Server::takePseudoranges(Clock::time_point now) {
-  SampleBatch<canyon_v1_PseudorangeEpoch> batch = epoch_reader_.take(kEpochBatch);
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const canyon_v1_PseudorangeEpoch& s = batch[i];
-    const std::string id(boundedView(s.vehicle_id));
-    ++totals_.epochs_received;
-    Decoded<PseudorangeEpoch> epoch = fromWire(s);
-    Vehicle* v = vehicleFor(id, topics::kPseudorangeEpoch, epoch.header());
-    if (v) totals_.lost += v->epochs.loss.observe(batch.info(i).publication_handle, id, s.seq);
-    if (!epoch) {
-      diagnose(v, topics::kPseudorangeEpoch, epoch.header(), epoch.code(), epoch.reason());
-      if (v) {
-        ++v->epochs.rejected;
-        acknowledge(*v, GnssSource::Pseudoranges, s.seq, s.time_ns, false);
-      }
-      continue;
-    }
-    if (!v) continue;
-    if (auto why = v->session.addEpoch(GnssEpoch{s.seq, std::move(epoch).value()}, now)) {
-      ++v->epochs.rejected;
-      diagnose(v, topics::kPseudorangeEpoch, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(why->code), why->reason);
-      acknowledge(*v, GnssSource::Pseudoranges, s.seq, s.time_ns, false);
-    }
-  }
-  return batch.size() < kEpochBatch;
+  return takeInput(epoch_reader_, kEpochBatch, topics::kPseudorangeEpoch, totals_.epochs_received, &Vehicle::epochs,
+                   GnssSource::Pseudoranges, [now](VehicleSession& session, std::uint64_t seq, PseudorangeEpoch epoch) {
+                     return session.addEpoch(GnssEpoch{seq, std::move(epoch)}, now);
+                   });
 }
 
 bool Server::takeFixes(Clock::time_point now) {
-  SampleBatch<canyon_v1_PositionFix> batch = fix_reader_.take(kEpochBatch);
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const canyon_v1_PositionFix& s = batch[i];
-    const std::string id(boundedView(s.vehicle_id));
-    ++totals_.fixes_received;
-    Decoded<PositionFix> fix = fromWire(s);
-    Vehicle* v = vehicleFor(id, topics::kPositionFix, fix.header());
-    if (v) totals_.lost += v->fixes.loss.observe(batch.info(i).publication_handle, id, s.seq);
-    if (!fix) {
-      diagnose(v, topics::kPositionFix, fix.header(), fix.code(), fix.reason());
-      if (v) {
-        ++v->fixes.rejected;
-        acknowledge(*v, GnssSource::Fix, s.seq, s.time_ns, false);
-      }
-      continue;
-    }
-    if (!v) continue;
-    if (auto why = v->session.addEpoch(GnssEpoch{s.seq, std::move(fix).value()}, now)) {
-      ++v->fixes.rejected;
-      diagnose(v, topics::kPositionFix, WireHeader{id, s.time_ns, s.seq}, wire::diagnosticCode(why->code), why->reason);
-      acknowledge(*v, GnssSource::Fix, s.seq, s.time_ns, false);
-    }
-  }
-  return batch.size() < kEpochBatch;
+  return takeInput(fix_reader_, kEpochBatch, topics::kPositionFix, totals_.fixes_received, &Vehicle::fixes,
+                   GnssSource::Fix, [now](VehicleSession& session, std::uint64_t seq, PositionFix fix) {
+                     return session.addEpoch(GnssEpoch{seq, std::move(fix)}, now);
+                   });
 }
 
 void Server::stepVehicles(Clock::time_point now, bool holds_may_expire, bool flush) {
@@ -306,100 +267,20 @@ void Server::acknowledge(Vehicle& v, GnssSource source, std::uint64_t epoch_seq,
 
 void Server::takeControl() {
   SampleBatch<canyon_v1_ControlRequest> batch = control_reader_.take(kControlBatch);
-  for (const canyon_v1_ControlRequest& req : batch) {
-    const std::string id(boundedView(req.vehicle_id));
-    const std::string client(boundedView(req.client_id));
-    if (const auto seen = answered_.find(client); seen != answered_.end() && seen->second.request_id == req.request_id &&
-                                                  seen->second.vehicle_id == id) {
-      // A repeat of a request already executed: answer it again, change nothing.
-      OwnedSample<canyon_v1_ControlReply> again;
-      *again = seen->second.reply;
-      seen->second.last_use = ++answered_uses_;
-      writeOrCount(reply_writer_, again);
-      continue;
-    }
-    ++totals_.control_requests;
-    OwnedSample<canyon_v1_ControlReply> reply;
-    copyTruncated(reply->vehicle_id, id);
-    reply->request_id = req.request_id;
-    copyTruncated(reply->client_id, boundedView(req.client_id));
-    reply->estimator = req.estimator;
-    reply->command = req.command;
-
-    std::int32_t code = 0;
-    std::string problem;
-    ControlOrder order;
-    const auto command = wire::commandFromCode(req.command);
-    if (req.estimator != canyon_v1_ESTIMATOR_ALL) order.estimator = estimatorKindFromWire(req.estimator);
-    if (id.empty()) {
-      code = canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID;
-      problem = "vehicle_id is empty";
-    } else if (!command) {
-      code = canyon_v1_DIAGNOSTIC_UNKNOWN_CODE;
-      problem = fmt::format("unknown command code {} (get_window 0, set_window 1, enable 2, disable 3, reset 4, get_progress 5)",
-                            int{req.command});
-    } else if (req.estimator != canyon_v1_ESTIMATOR_ALL && !order.estimator) {
-      code = canyon_v1_DIAGNOSTIC_UNKNOWN_CODE;
-      problem = fmt::format("unknown estimator code {} (ekf-lc 0, ekf-tc 1, fgo-lc 2, fgo-tc 3, all 255)",
-                            int{req.estimator});
-    } else if (*command == wire::Command::SetWindow && !req.batch && !(std::isfinite(req.window_s) && req.window_s >= 0)) {
-      code = canyon_v1_DIAGNOSTIC_INVALID_VALUE;
-      problem = fmt::format("window_s {} is not a number of seconds >= 0 (set batch for an unbounded window)",
-                            req.window_s);
-    } else if (!vehicles_.count(id)) {
-      code = canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID;
-      std::string known;
-      for (const auto& [k, v] : vehicles_) known += (known.empty() ? "" : ", ") + k;
-      problem = fmt::format("unknown vehicle '{}' (this server serves: {})", id, known.empty() ? "none yet" : known);
-    }
-    Vehicle* v = nullptr;
-    if (problem.empty()) {
-      v = vehicles_.at(id).get();
-      order.command = controlCommandOf(*command);
-      order.window_s = req.batch ? std::numeric_limits<double>::infinity() : req.window_s;
-      const ControlOutcome outcome = v->session.control(order);
-      publishRetired(*v, v->session.takeRetired());
-      reply->ok = outcome.ok;
-      copyTruncated(reply->reason, outcome.reason);
-      const wire::WireWindow window = wire::windowToWire(Window::ofSeconds(outcome.window_s));
-      reply->batch = window.batch;
-      reply->window_s = window.window_s;
-      reply->enabled = outcome.enabled;
-      reply->time_ns = v->session.newestEpochTime();
-      if (!outcome.ok) {
-        code = canyon_v1_DIAGNOSTIC_INVALID_VALUE;
-        problem = outcome.reason;
-      } else {
-        spdlog::info("vehicle '{}': {} {} -> window {}, {}", id, wire::commandName(*command),
-                     order.estimator ? std::string(estimatorName(*order.estimator)) : std::string("all"),
-                     Window::ofSeconds(outcome.window_s).label(), outcome.enabled ? "enabled" : "disabled");
-      }
-    } else {
-      reply->ok = false;
-      copyTruncated(reply->reason, problem);
-      // Nothing changed; a known vehicle's reply still says what is in force.
-      if (const auto it = vehicles_.find(id); it != vehicles_.end()) {
-        v = it->second.get();
-        ControlOrder get;
-        get.estimator = order.estimator;
-        const ControlOutcome now = v->session.control(get);
-        const wire::WireWindow window = wire::windowToWire(Window::ofSeconds(now.window_s));
-        reply->batch = window.batch;
-        reply->window_s = window.window_s;
-        reply->enabled = now.enabled;
-        reply->time_ns = v->session.newestEpochTime();
-      }
-    }
-    if (!problem.empty()) diagnose(v, topics::kControlRequest, WireHeader{id, req.time_ns, req.seq}, code, problem);
-    reply->seq = v ? v->reply_seq++ : unattached_reply_seq_++;
-    writeOrCount(reply_writer_, reply);
-    if (answered_.size() >= kRememberedClients && !answered_.count(client)) {
-      const auto oldest = std::min_element(answered_.begin(), answered_.end(), [](const auto& a, const auto& b) {
-        return a.second.last_use < b.second.last_use;
-      });
-      answered_.erase(oldest);
-    }
-    answered_[client] = AnsweredRequest{req.request_id, id, *reply, ++answered_uses_};
+  for (const canyon_v1_ControlRequest& sample : batch) {
+    const ControlRequest request = controlRequestFromWire(sample);
+    const auto it = vehicles_.find(request.vehicle_id);
+    Vehicle* v = it == vehicles_.end() ? nullptr : it->second.get();
+    std::vector<std::string> served;
+    for (const auto& [id, vehicle] : vehicles_) served.push_back(id);
+    const ControlResponse answer = control_desk_.answer(request, v ? &v->session : nullptr, served);
+    if (!answer.repeated) ++totals_.control_requests;
+    if (v) publishRetired(*v, v->session.takeRetired());
+    if (answer.refusal)
+      diagnose(v, topics::kControlRequest, WireHeader{request.vehicle_id, request.time, request.seq},
+               wire::diagnosticCode(answer.refusal->code), answer.refusal->reason);
+    for (const ControlReply& reply : answer.replies)
+      writeOrCount(reply_writer_, makeControlReply(request, reply, v ? v->reply_seq++ : unattached_reply_seq_++));
   }
 }
 

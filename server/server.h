@@ -14,11 +14,13 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "idl/conversions/decoded.h"
 #include "idl/dds.h"
 #include "idl/loss_counter.h"
+#include "server/control_desk.h"
 #include "server/server_options.h"
 #include "server/vehicle_session.h"
 
@@ -76,6 +78,9 @@ class Server {
   void diagnose(Vehicle* v, const char* topic, const WireHeader& header, std::int32_t code, const std::string& reason);
   template <class W, class S>
   void writeOrCount(W& writer, const S& sample);
+  template <class Sample, class Add>
+  bool takeInput(Reader<Sample>& reader, std::size_t max_samples, const char* topic, std::uint64_t& received,
+                 TopicCounts Vehicle::*counts, std::optional<GnssSource> acked_as, Add add);
   dds_time_t waitDeadline(Clock::time_point now) const;
 
   ServerOptions options_;
@@ -102,17 +107,7 @@ class Server {
   std::map<std::string, std::unique_ptr<Vehicle>> vehicles_;
   std::uint64_t unattached_diagnostic_seq_ = 0;  // diagnostics about ids without a session
   std::uint64_t unattached_reply_seq_ = 0;
-  // The last request answered per client id, with its reply: ctl re-sends a request until it is
-  // answered (a server that matched late never saw the first copy), and a repeat is answered
-  // from here without being executed again. Bounded by kRememberedClients.
-  struct AnsweredRequest {
-    std::uint64_t request_id = 0;
-    std::string vehicle_id;
-    canyon_v1_ControlReply reply{};
-    std::uint64_t last_use = 0;
-  };
-  std::map<std::string, AnsweredRequest> answered_;
-  std::uint64_t answered_uses_ = 0;
+  ControlDesk control_desk_;  // decodes, executes (through the sessions) and remembers control requests
   ServerTotals totals_;
 };
 

@@ -1,8 +1,9 @@
 #pragma once
-// canyon's incremental smoother (DESIGN.md section 3). The window's factorisation is kept across
-// epochs and modified, not rebuilt: CHOLMOD LDL' (SmootherOptions::linear_solver = Cholesky) or the
-// R of a QR factorisation (QR), behind LinearFactorization. It holds the same window, history and
-// marginalisation semantics as the reference WindowSmoother, and converges to the same optimum.
+// canyon's incremental smoother (docs/performance.md, "How the incremental smoother works"). The
+// window's factorisation is kept across epochs and modified, not rebuilt: CHOLMOD LDL'
+// (SmootherOptions::linear_solver = Cholesky) or the R of a QR factorisation (QR), behind
+// LinearFactorization. It holds the same window, history and marginalisation semantics as the
+// reference WindowSmoother, and converges to the same optimum.
 //
 // One update():
 //  1. grow: the most recent marginalisations whose state fits the window again are restored (their

@@ -289,6 +289,17 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
   next_status_ = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.status_period_s));
   const double uptime = std::chrono::duration<double>(now - started_).count();
   const std::uint64_t memory = residentMemoryBytes();
+  if (vehicles_.empty()) {
+    // No vehicle yet: the server's own status (vehicle_id empty, no estimators), so that a status
+    // query can tell a running server that serves nothing yet from no server at all.
+    OwnedSample<canyon_v1_Status> status;
+    copyTruncated(status->server_id, server_id_);
+    status->seq = unattached_status_seq_++;
+    status->uptime_s = uptime;
+    status->memory_bytes = memory;
+    status_writer_.write(status);
+    return;
+  }
   for (auto& [id, v] : vehicles_) {
     OwnedSample<canyon_v1_Status> status;
     copyTruncated(status->vehicle_id, id);

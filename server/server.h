@@ -3,7 +3,8 @@
 // pseudorange epochs, position fixes) and to control requests, turns wire samples into solver
 // types (rejecting bad ones with a Diagnostic), hands them to one VehicleSession per vehicle id,
 // and publishes what the sessions produce: estimates, smoothed windows, final states, residuals,
-// an EpochAck per GNSS sample (processed or rejected), control replies, and a Status per vehicle every status_period_s.
+// an EpochAck per GNSS sample (processed or rejected), control replies, and a Status per vehicle
+// every status_period_s (one with an empty vehicle id while it serves none).
 // Every state a factor graph held gets exactly one FinalState: when it leaves the window, or when
 // the window stops (the estimator is disabled or reset, or the server shuts down).
 // One thread; every wait is bounded. run() returns after stop was requested and the server has
@@ -107,6 +108,7 @@ class Server {
   std::map<std::string, std::unique_ptr<Vehicle>> vehicles_;
   std::uint64_t unattached_diagnostic_seq_ = 0;  // diagnostics about ids without a session
   std::uint64_t unattached_reply_seq_ = 0;
+  std::uint64_t unattached_status_seq_ = 0;  // statuses while no vehicle is served
   ControlDesk control_desk_;  // decodes, executes (through the sessions) and remembers control requests
   ServerTotals totals_;
 };

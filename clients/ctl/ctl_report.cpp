@@ -64,6 +64,11 @@ std::string controlJson(const std::string& command, const ControlTarget& target,
 std::string statusTable(const std::vector<StatusView>& statuses, const std::string& estimator) {
   std::string out;
   for (const StatusView& s : statuses) {
+    if (s.vehicle_id.empty()) {
+      out += fmt::format("server {}  serves no vehicle yet  uptime {:.1f} s  memory {}  status #{}\n", s.server_id,
+                         s.uptime_s, mebibytes(s.memory_bytes), s.seq);
+      continue;
+    }
     out += fmt::format("vehicle {}  server {}  data time {:.3f} s (GPS)  uptime {:.1f} s  memory {}  status #{}\n",
                        s.vehicle_id, s.server_id, s.time_ns * 1e-9, s.uptime_s, mebibytes(s.memory_bytes), s.seq);
     out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12} {:>12}\n", "estimator", "enabled", "window",

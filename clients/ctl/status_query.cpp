@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <set>
 #include <utility>
 
 #include "idl/bounded_string.h"
@@ -68,8 +69,14 @@ std::vector<StatusView> queryStatus(const Participant& participant, const Status
     }
     if (!newest.empty() && !settle_until) settle_until = Clock::now() + options.settle;
   }
+  // A server's status from before it served a vehicle stays the newest of its (empty) key: once
+  // the server has vehicle statuses, it is out of date.
+  std::set<std::string> serving;
+  for (const auto& [key, view] : newest)
+    if (!key.first.empty()) serving.insert(key.second);
   std::vector<StatusView> out;
-  for (auto& [key, view] : newest) out.push_back(std::move(view));
+  for (auto& [key, view] : newest)
+    if (!key.first.empty() || !serving.count(key.second)) out.push_back(std::move(view));
   return out;
 }
 

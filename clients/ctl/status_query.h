@@ -45,7 +45,8 @@ struct StatusQueryOptions {
 };
 
 // The newest status per (vehicle, server), sorted by vehicle then server; empty when none
-// arrived within the timeout. Throws DdsError when DDS fails.
+// arrived within the timeout. A server that serves no vehicle yet has one status with an empty
+// vehicle id and no estimators. Throws DdsError when DDS fails.
 std::vector<StatusView> queryStatus(const Participant& participant, const StatusQueryOptions& options);
 
 }  // namespace canyon

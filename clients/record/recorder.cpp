@@ -135,6 +135,8 @@ void Recorder::resolvePending(bool at_finish) {
 }
 
 void Recorder::handle(const canyon_v1_Status& s) {
+  // A server that serves no vehicle yet says so with an empty vehicle id and no estimators: no row.
+  if (boundedView(s.vehicle_id).empty() && s.estimators._length == 0) return;
   std::vector<RecordedStatus> rows;
   try {
     rows = statusRows(s);

@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
     if (reorder >= 0) options.alignment.reorder_window_s = reorder;
     if (status_period >= 0) options.status_period_s = status_period;
     if (shutdown_timeout >= 0) options.shutdown_timeout_s = shutdown_timeout;
-    if (const std::string problem = validateServerOptions(options); !problem.empty()) throw std::runtime_error(problem);
+    options.validate();
   } catch (const std::exception& e) {
     std::cerr << "canyon-server: " << e.what() << "\n";
     return kExitBadConfiguration;

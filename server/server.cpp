@@ -79,8 +79,7 @@ Server::Server(ServerOptions options)
       ack_writer_(participant_, controlWriterQos(options_)),
       reply_writer_(participant_, controlWriterQos(options_)),
       waitset_(participant_.handle()) {
-  if (const std::string problem = validateServerOptions(options_); !problem.empty())
-    throw std::invalid_argument("server options: " + problem);
+  options_.validate();
   for (dds_entity_t reader : {imu_reader_.handle(), epoch_reader_.handle(), fix_reader_.handle(),
                               control_reader_.handle()}) {
     conditions_.emplace_back(checkDds(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));

@@ -199,19 +199,19 @@ ServerOptions loadServerOptions(const std::string& path) {
   return parseServerOptions(readFile(path), path, dir);
 }
 
-std::string validateServerOptions(const ServerOptions& o) {
-  if (o.domain < 0 || o.domain > 232) return "domain " + std::to_string(o.domain) + " is outside 0..232";
-  if (o.estimators.empty()) return "estimators: at least one estimator must run";
-  if (o.server_id.size() > 64) return "server_id is longer than the wire's 64 characters";
-  if (o.partition.find('\0') != std::string::npos) return "partition contains a NUL character";
-  if (o.max_vehicles < 1) return "max_vehicles must be at least 1";
-  if (!(o.alignment.imu_hold_s > 0)) return "alignment.imu_hold_s must be positive";
-  if (!(o.alignment.reorder_window_s >= 0)) return "alignment.reorder_window_s must be >= 0";
-  if (!(o.status_period_s > 0)) return "status_period_s must be positive";
-  if (o.latency_samples < 1) return "latency_samples must be at least 1";
-  if (!(o.shutdown_timeout_s > 0)) return "shutdown_timeout_s must be positive";
-  if (!(o.idle_wait_s > 0)) return "idle_wait_s must be positive";
-  return {};
+void ServerOptions::validate() const {
+  const auto fail = [](const std::string& why) { throw std::invalid_argument("server options: " + why); };
+  if (domain < 0 || domain > 232) fail("domain " + std::to_string(domain) + " is outside 0..232");
+  if (estimators.empty()) fail("estimators: at least one estimator must run");
+  if (server_id.size() > 64) fail("server_id is longer than the wire's 64 characters");
+  if (partition.find('\0') != std::string::npos) fail("partition contains a NUL character");
+  if (max_vehicles < 1) fail("max_vehicles must be at least 1");
+  if (!(alignment.imu_hold_s > 0)) fail("alignment.imu_hold_s must be positive");
+  if (!(alignment.reorder_window_s >= 0)) fail("alignment.reorder_window_s must be >= 0");
+  if (!(status_period_s > 0)) fail("status_period_s must be positive");
+  if (latency_samples < 1) fail("latency_samples must be at least 1");
+  if (!(shutdown_timeout_s > 0)) fail("shutdown_timeout_s must be positive");
+  if (!(idle_wait_s > 0)) fail("idle_wait_s must be positive");
 }
 
 }  // namespace canyon

@@ -41,6 +41,10 @@ struct ServerOptions {
   std::size_t latency_samples = 1000;   // recent updates per estimator behind the p50/p99
   double shutdown_timeout_s = 5.0;      // bound on draining and waiting for acks at SIGINT/SIGTERM
   double idle_wait_s = 0.05;            // longest wait for input before housekeeping runs again
+
+  // The one check of the whole set (the Server's constructor and canyon-server's command line run
+  // it): throws std::invalid_argument naming the field and the rule.
+  void validate() const;
 };
 
 // Reads a server config (all keys optional; unknown keys, wrong types and out-of-range values are
@@ -55,9 +59,6 @@ ServerOptions parseServerOptions(const std::string& yaml_text, const std::string
 // the same checks apply. Throws std::runtime_error naming the override or key at fault.
 EstimatorOptions loadEstimatorOptionsWithOverrides(const std::string& estimator_config,
                                                    const std::vector<std::string>& overrides);
-
-// Empty when the options are usable, else what is wrong with which field.
-std::string validateServerOptions(const ServerOptions& options);
 
 // "ekf-lc,fgo-tc" -> kinds; throws std::runtime_error naming an unknown name or a repeat.
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names);

@@ -14,6 +14,7 @@
 
 #include "solver/geodesy.h"
 #include "solver/gnss/gnss_ephemeris_time.h"
+#include "solver/log/csv_row.h"
 
 namespace canyon {
 namespace {
@@ -21,17 +22,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // ---- CSV access -------------------------------------------------------------------------------
-
-std::vector<std::string_view> splitCommas(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) return fields;
-    start = comma + 1;
-  }
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -43,7 +33,8 @@ class Header {
  public:
   explicit Header(std::string_view line) {
     if (line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // UTF-8 byte order mark
-    const auto names = splitCommas(trim(line));
+    std::vector<std::string> names;
+    if (splitCsvRow(trim(line), names)) names.clear();  // not a CSV row: no column is found
     for (size_t i = 0; i < names.size(); ++i) columns_.emplace(std::string(trim(names[i])), static_cast<int>(i));
     size_ = static_cast<int>(names.size());
   }
@@ -125,13 +116,15 @@ class CsvReader {
       ++line_number_;
       if (trim(line).empty()) continue;
       ++summary_.data_lines;
-      current_ = std::move(line);
-      auto fields = splitCommas(trim(current_));
-      if (static_cast<int>(fields.size()) != header_->size()) {
-        problem(fmt::format("{} fields where the header has {}", fields.size(), header_->size()));
+      if (const auto why = splitCsvRow(trim(line), cells_)) {
+        problem(*why);
         continue;
       }
-      return Row(*header_, std::move(fields));
+      if (static_cast<int>(cells_.size()) != header_->size()) {
+        problem(fmt::format("{} fields where the header has {}", cells_.size(), header_->size()));
+        continue;
+      }
+      return Row(*header_, std::vector<std::string_view>(cells_.begin(), cells_.end()));
     }
     return std::nullopt;
   }
@@ -156,7 +149,7 @@ class CsvReader {
   int max_problems_;
   std::ifstream in_;
   std::optional<Header> header_;
-  std::string current_;  // backing store of the current row's fields
+  std::vector<std::string> cells_;  // backing store of the current row's fields
   int line_number_ = 0;
 };
 

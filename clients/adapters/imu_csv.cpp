@@ -8,7 +8,11 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <string>
 #include <string_view>
+#include <vector>
+
+#include "solver/log/csv_row.h"
 
 namespace canyon {
 namespace {
@@ -30,16 +34,12 @@ std::string_view trim(std::string_view s) {
 }
 
 std::optional<std::string> parseLine(std::string_view text, Line& line, double gravity) {
-  std::array<std::string_view, 8> fields;
-  std::size_t count = 0, start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    if (count < fields.size()) fields[count] = trim(text.substr(start, comma == std::string_view::npos ? comma : comma - start));
-    ++count;
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  if (count != 7) return fmt::format("{} fields, expected 7 (ax,ay,az [g], gx,gy,gz [deg/s], counter [ms])", count);
+  std::vector<std::string> cells;
+  if (auto why = splitCsvRow(text, cells)) return why;
+  if (cells.size() != 7)
+    return fmt::format("{} fields, expected 7 (ax,ay,az [g], gx,gy,gz [deg/s], counter [ms])", cells.size());
+  std::array<std::string_view, 7> fields;
+  for (std::size_t i = 0; i < fields.size(); ++i) fields[i] = trim(cells[i]);
   static constexpr const char* kNames[6] = {"ax", "ay", "az", "gx", "gy", "gz"};
   double v[6];
   for (int i = 0; i < 6; ++i) {

@@ -7,7 +7,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
-#include "solver/evaluation/csv_row.h"
+#include "solver/log/csv_row.h"
 
 namespace canyon {
 namespace {

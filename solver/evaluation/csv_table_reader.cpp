@@ -5,7 +5,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "solver/evaluation/csv_row.h"
+#include "solver/log/csv_row.h"
 #include "solver/log/log_fields.h"
 
 namespace canyon {

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "solver/evaluation/csv_row.h"
 #include "solver/geodesy.h"
+#include "solver/log/csv_row.h"
 
 namespace canyon {
 namespace {

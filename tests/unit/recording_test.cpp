@@ -12,10 +12,10 @@
 #include <unistd.h>
 
 #include "solver/evaluation/comparison.h"
-#include "solver/evaluation/csv_row.h"
 #include "solver/evaluation/recorded_runs.h"
 #include "solver/evaluation/recording_reader.h"
 #include "solver/evaluation/recording_writer.h"
+#include "solver/log/csv_row.h"
 #if __has_include("clients/sim/simulator.h")
 #include "clients/sim/simulator.h"
 #define CANYON_HAVE_SIM 1

@@ -1,4 +1,4 @@
-#include "solver/evaluation/csv_row.h"
+#include "solver/log/csv_row.h"
 
 #include <fmt/format.h>
 

@@ -2,6 +2,7 @@
 // One row of a comma-separated file as spreadsheets write it (RFC 4180 on a single line): cells
 // separated by commas; a cell holding a comma or a double quote is enclosed in double quotes, with
 // each inner quote doubled. Line breaks inside cells are not supported (a recording never needs one).
+// The one CSV row splitter: recordings (CsvTableReader), the GSDC Android files and IMU CSV logs.
 #include <optional>
 #include <string>
 #include <string_view>

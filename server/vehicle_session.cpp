@@ -27,7 +27,7 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
 void VehicleSession::start(EstimatorKind kind) {
   Slot& s = slot(kind);
   s.estimator = Estimator::create(kind, options_.estimator);
-  if (isFactorGraph(kind)) s.estimator->setWindow(s.window_s);
+  if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(s.window_s);
 }
 
 void VehicleSession::retire(EstimatorKind kind) {
@@ -162,7 +162,7 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
         Slot& s = slot(k);
         s.window_s = order.window_s;
         // Takes effect at the estimator's next update, i.e. before the next epoch.
-        if (s.estimator) s.estimator->setWindow(order.window_s);
+        if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(order.window_s);
       }
       break;
     }

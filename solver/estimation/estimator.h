@@ -90,8 +90,8 @@ class Estimator {
   EpochResult addPseudoranges(const PseudorangeEpoch& epoch);
   EpochResult addFix(const PositionFix& fix);
 
-  // Window in seconds (infinity = batch). Only the factor graph has one; the EKF reports 0.
-  virtual void setWindow(double seconds) {}
+  // Window in seconds (infinity = batch) for reports. Only a factor graph has one (it is its
+  // smoother's; FgoEstimator::setWindow changes it); a filter reports 0 and cannot be given one.
   virtual double window() const { return 0; }
   // Every state still held (FGO: the window; EKF: the current state), oldest first.
   virtual std::vector<StateEstimate> heldStates() const = 0;

@@ -19,10 +19,13 @@ namespace canyon {
 class FgoEstimator final : public Estimator {
  public:
   FgoEstimator(EstimatorKind kind, const EstimatorOptions& options);
-  void setWindow(double seconds) override { smoother_->setWindow(seconds); }
+  // The window is the smoother's; it takes effect at the next update.
+  void setWindow(double seconds) { smoother_->setWindow(seconds); }
   double window() const override { return smoother_->window(); }
   std::vector<StateEstimate> heldStates() const override;
   const Smoother& smoother() const { return *smoother_; }
+  // The estimator as a factor graph, or nullptr for a filter (which has no window to set).
+  static FgoEstimator* asFactorGraph(Estimator* estimator) { return dynamic_cast<FgoEstimator*>(estimator); }
 
  protected:
   void initializeState(StateKey key, GpsNanos time, const VecX& mean, const VecX& sigmas) override;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <memory>
 
+#include "solver/estimation/fgo_estimator.h"
+
 namespace canyon {
 
 const EstimatorRun* OfflineRun::find(EstimatorKind k) const {
@@ -25,7 +27,8 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   std::vector<int> offered;
   for (EstimatorKind k : run_options.estimators) {
     estimators.push_back(Estimator::create(k, options));
-    if (run_options.window_s) estimators.back()->setWindow(*run_options.window_s);
+    FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators.back().get());
+    if (run_options.window_s && fgo) fgo->setWindow(*run_options.window_s);
     EstimatorRun run;
     run.kind = k;
     out.runs.push_back(std::move(run));
@@ -43,9 +46,10 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     if (observer) observer(run.kind, r);
   };
   auto applyChanges = [&](size_t i) {
-    if (!isFactorGraph(out.runs[i].kind)) return;
+    FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators[i].get());
+    if (!fgo) return;
     for (const WindowChange& c : run_options.window_changes)
-      if (c.before_epoch == offered[i]) estimators[i]->setWindow(c.window_s);
+      if (c.before_epoch == offered[i]) fgo->setWindow(c.window_s);
   };
 
   for (const LogRecord& record : records) {

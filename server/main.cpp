@@ -17,6 +17,7 @@
 #include "idl/dds_config.h"
 #include "server/server.h"
 #include "server/server_options.h"
+#include "solver/window.h"
 
 namespace {
 
@@ -104,7 +105,11 @@ int main(int argc, char** argv) {
     if (!config_path.empty()) options = loadServerOptions(config_path);
     if (!estimator_config.empty()) options.estimator_config = estimator_config;
     if (!window_text.empty()) {
-      if (!parseWindowText(window_text)) throw std::runtime_error("--window: expected seconds >= 0 or 'batch'");
+      try {
+        Window::parse(window_text);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string("--window: ") + e.what());
+      }
       overrides.push_back("smoother.window=" + window_text);
     }
     if (retention >= 0) overrides.push_back("retention_s=" + std::to_string(retention));
@@ -125,7 +130,7 @@ int main(int argc, char** argv) {
     if (reorder >= 0) options.alignment.reorder_window_s = reorder;
     if (status_period >= 0) options.status_period_s = status_period;
     if (shutdown_timeout >= 0) options.shutdown_timeout_s = shutdown_timeout;
-    if (const std::string problem = validateServerOptions(options); !problem.empty()) throw std::runtime_error(problem);
+    options.validate();
   } catch (const std::exception& e) {
     std::cerr << "canyon-server: " << e.what() << "\n";
     return kExitBadConfiguration;

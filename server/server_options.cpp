@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "solver/window.h"
+
 namespace canyon {
 namespace {
 
@@ -77,14 +79,11 @@ std::string readFile(const std::string& path) {
 }  // namespace
 
 std::optional<double> parseWindowText(const std::string& text) {
-  if (text == "batch") return std::numeric_limits<double>::infinity();
   try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v) && v >= 0) return v;
-  } catch (const std::exception&) {
+    return Window::parse(text).seconds();
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
   }
-  return std::nullopt;
 }
 
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names) {
@@ -200,29 +199,25 @@ ServerOptions loadServerOptions(const std::string& path) {
   return parseServerOptions(readFile(path), path, dir);
 }
 
-std::string validateServerOptions(const ServerOptions& o) {
-  if (o.domain < 0 || o.domain > 232) return "domain " + std::to_string(o.domain) + " is outside 0..232";
-  if (o.estimators.empty()) return "estimators: at least one estimator must run";
-  if (o.server_id.size() > 64) return "server_id is longer than the wire's 64 characters";
-  if (o.partition.find('\0') != std::string::npos) return "partition contains a NUL character";
-  if (o.max_vehicles < 1) return "max_vehicles must be at least 1";
-  if (!(o.alignment.imu_hold_s > 0)) return "alignment.imu_hold_s must be positive";
-  if (!(o.alignment.reorder_window_s >= 0)) return "alignment.reorder_window_s must be >= 0";
-  if (!(o.status_period_s > 0)) return "status_period_s must be positive";
-  if (o.latency_samples < 1) return "latency_samples must be at least 1";
-  if (!(o.shutdown_timeout_s > 0)) return "shutdown_timeout_s must be positive";
-  if (!(o.idle_wait_s > 0)) return "idle_wait_s must be positive";
-  return {};
+void ServerOptions::validate() const {
+  const auto fail = [](const std::string& why) { throw std::invalid_argument("server options: " + why); };
+  if (domain < 0 || domain > 232) fail("domain " + std::to_string(domain) + " is outside 0..232");
+  if (estimators.empty()) fail("estimators: at least one estimator must run");
+  if (server_id.size() > 64) fail("server_id is longer than the wire's 64 characters");
+  if (partition.find('\0') != std::string::npos) fail("partition contains a NUL character");
+  if (max_vehicles < 1) fail("max_vehicles must be at least 1");
+  if (!(alignment.imu_hold_s > 0)) fail("alignment.imu_hold_s must be positive");
+  if (!(alignment.reorder_window_s >= 0)) fail("alignment.reorder_window_s must be >= 0");
+  if (!(status_period_s > 0)) fail("status_period_s must be positive");
+  if (latency_samples < 1) fail("latency_samples must be at least 1");
+  if (!(shutdown_timeout_s > 0)) fail("shutdown_timeout_s must be positive");
+  if (!(idle_wait_s > 0)) fail("idle_wait_s must be positive");
 }
 
 }  // namespace canyon
 
 namespace canyon {
 namespace {
-
-std::string windowLabel(double seconds) {
-  return std::isinf(seconds) ? std::string("batch") : std::to_string(seconds);
-}
 
 std::string estimatorNames(const std::vector<EstimatorKind>& kinds) {
   std::string out;
@@ -239,7 +234,7 @@ std::string describeServerOptions(const ServerOptions& o) {
     << "server_id: \"" << o.server_id << "\"\n"
     << "estimators: [" << estimatorNames(o.estimators) << "]\n"
     << "estimator_config: \"" << o.estimator_config << "\"\n"
-    << "  # in force: smoother.window " << windowLabel(o.estimator.smoother.window_s) << ", retention_s "
+    << "  # in force: smoother.window " << Window::ofSeconds(o.estimator.smoother.window_s).label() << ", retention_s "
     << o.estimator.retention_s << ", gnss.s_uere " << o.estimator.gnss.s_uere << ", backend "
     << (o.estimator.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference") << "\n"
     << "max_vehicles: " << o.max_vehicles << "\n"
@@ -257,7 +252,7 @@ std::string describeServerOptions(const ServerOptions& o) {
 
 std::string describeServerOptionsInline(const ServerOptions& o) {
   std::ostringstream s;
-  s << "estimators " << estimatorNames(o.estimators) << ", window " << windowLabel(o.estimator.smoother.window_s)
+  s << "estimators " << estimatorNames(o.estimators) << ", window " << Window::ofSeconds(o.estimator.smoother.window_s).label()
     << ", retention " << o.estimator.retention_s << " s, "
     << (o.estimator_config.empty() ? std::string("built-in estimator defaults") : "estimator config " + o.estimator_config)
     << ", max " << o.max_vehicles << " vehicles, IMU hold " << o.alignment.imu_hold_s << " s, reorder window "

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "idl/canyon.h"
 #include "solver/estimation/fgo_estimator.h"
 
 namespace canyon {
@@ -28,7 +27,7 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
 void VehicleSession::start(EstimatorKind kind) {
   Slot& s = slot(kind);
   s.estimator = Estimator::create(kind, options_.estimator);
-  if (isFactorGraph(kind)) s.estimator->setWindow(s.window_s);
+  if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(s.window_s);
 }
 
 void VehicleSession::retire(EstimatorKind kind) {
@@ -53,11 +52,11 @@ std::vector<RetiredWindow> VehicleSession::finish() {
   return takeRetired();
 }
 
-std::optional<Rejection> VehicleSession::addImu(const SequencedImu& imu, WallClock::time_point now) {
+std::optional<Refusal> VehicleSession::addImu(const SequencedImu& imu, WallClock::time_point now) {
   return aligner_.addImu(imu, now);
 }
 
-std::optional<Rejection> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
+std::optional<Refusal> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
   return aligner_.addEpoch(std::move(epoch), now);
 }
 
@@ -84,7 +83,7 @@ void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
     if (!s.estimator->addImu(imu.sample, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
   }
   if (refused) {
-    step.imu_rejections.push_back({imu.seq, imu.sample.time, {canyon_v1_DIAGNOSTIC_REJECTED_BY_MODEL, *refused}});
+    step.imu_rejections.push_back({imu.seq, imu.sample.time, {RefusalCode::RejectedByModel, *refused}});
   }
 }
 
@@ -151,6 +150,7 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
   }
   switch (order.command) {
     case ControlCommand::GetWindow:
+    case ControlCommand::GetProgress:
       break;
     case ControlCommand::SetWindow: {
       if (std::isnan(order.window_s) || order.window_s < 0)
@@ -162,7 +162,7 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
         Slot& s = slot(k);
         s.window_s = order.window_s;
         // Takes effect at the estimator's next update, i.e. before the next epoch.
-        if (s.estimator) s.estimator->setWindow(order.window_s);
+        if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(order.window_s);
       }
       break;
     }

@@ -13,6 +13,8 @@
 #include <unordered_map>
 
 #include "solver/geodesy.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
+#include "solver/log/csv_row.h"
 
 namespace canyon {
 namespace {
@@ -20,17 +22,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // ---- CSV access -------------------------------------------------------------------------------
-
-std::vector<std::string_view> splitCommas(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) return fields;
-    start = comma + 1;
-  }
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -42,7 +33,8 @@ class Header {
  public:
   explicit Header(std::string_view line) {
     if (line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // UTF-8 byte order mark
-    const auto names = splitCommas(trim(line));
+    std::vector<std::string> names;
+    if (splitCsvRow(trim(line), names)) names.clear();  // not a CSV row: no column is found
     for (size_t i = 0; i < names.size(); ++i) columns_.emplace(std::string(trim(names[i])), static_cast<int>(i));
     size_ = static_cast<int>(names.size());
   }
@@ -124,13 +116,15 @@ class CsvReader {
       ++line_number_;
       if (trim(line).empty()) continue;
       ++summary_.data_lines;
-      current_ = std::move(line);
-      auto fields = splitCommas(trim(current_));
-      if (static_cast<int>(fields.size()) != header_->size()) {
-        problem(fmt::format("{} fields where the header has {}", fields.size(), header_->size()));
+      if (const auto why = splitCsvRow(trim(line), cells_)) {
+        problem(*why);
         continue;
       }
-      return Row(*header_, std::move(fields));
+      if (static_cast<int>(cells_.size()) != header_->size()) {
+        problem(fmt::format("{} fields where the header has {}", cells_.size(), header_->size()));
+        continue;
+      }
+      return Row(*header_, std::vector<std::string_view>(cells_.begin(), cells_.end()));
     }
     return std::nullopt;
   }
@@ -155,7 +149,7 @@ class CsvReader {
   int max_problems_;
   std::ifstream in_;
   std::optional<Header> header_;
-  std::string current_;  // backing store of the current row's fields
+  std::vector<std::string> cells_;  // backing store of the current row's fields
   int line_number_ = 0;
 };
 
@@ -348,19 +342,6 @@ const TruthFormat kTruth2022{"UnixTimeMillis", "LatitudeDegrees", "LongitudeDegr
                              "SpeedMps", "BearingDegrees", true};
 
 }  // namespace
-
-std::optional<GpsNanos> gpsTimeFromUnixMillis(std::int64_t unix_millis) {
-  constexpr std::int64_t kGpsEpochUnixSeconds = 315964800;  // 1980-01-06 00:00:00 UTC
-  // UTC instants (Unix seconds) from which GPS - UTC grew by one more second: 1981-07-01 ... 2017-01-01.
-  static constexpr std::array<std::int64_t, 18> kLeapSecondStarts = {
-      362793600, 394329600, 425865600, 489024000, 567993600, 631152000, 662688000, 709948800, 741484800,
-      773020800, 820454400, 867715200, 915148800, 1136073600, 1230768000, 1341100800, 1435708800, 1483228800};
-  if (unix_millis < kGpsEpochUnixSeconds * 1000) return std::nullopt;
-  const std::int64_t unix_seconds = unix_millis / 1000;
-  const auto leap = std::upper_bound(kLeapSecondStarts.begin(), kLeapSecondStarts.end(), unix_seconds) -
-                    kLeapSecondStarts.begin();
-  return (unix_millis - kGpsEpochUnixSeconds * 1000 + leap * 1000) * 1'000'000;
-}
 
 std::optional<AndroidGnssData> readAndroidGnss(const std::string& path, const AndroidDerivedOptions& options,
                                                std::string* why) {

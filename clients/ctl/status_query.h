@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "clients/ctl/window_setting.h"
 #include "idl/dds.h"
+#include "solver/window.h"
 
 namespace canyon {
 
 struct EstimatorStatusView {
   std::string estimator;  // "ekf-lc" ... or "code N"
   bool enabled = false;
-  WindowSetting window;
+  std::optional<Window> window;  // nullopt for a filter (EKF), which has none
   std::uint64_t states = 0, factors = 0, updates = 0;
   double latency_p50_us = 0, latency_p99_us = 0;
 };
@@ -45,7 +45,8 @@ struct StatusQueryOptions {
 };
 
 // The newest status per (vehicle, server), sorted by vehicle then server; empty when none
-// arrived within the timeout. Throws DdsError when DDS fails.
+// arrived within the timeout. A server that serves no vehicle yet has one status with an empty
+// vehicle id and no estimators. Throws DdsError when DDS fails.
 std::vector<StatusView> queryStatus(const Participant& participant, const StatusQueryOptions& options);
 
 }  // namespace canyon

@@ -10,27 +10,13 @@
 #include <map>
 #include <optional>
 
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/offline_run.h"
 #include "solver/evaluation/recorded_runs.h"
 #include "solver/evaluation/recording_writer.h"
 #include "solver/log/log_reader.h"
-
-namespace {
-
-std::optional<double> parseWindow(const std::string& text) {
-  if (text == "batch") return std::numeric_limits<double>::infinity();
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && v >= 0) return v;
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
-
-}  // namespace
+#include "solver/window.h"
 
 int main(int argc, char** argv) {
   using namespace canyon;
@@ -46,7 +32,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("-w,--window", window_text, "FGO window in seconds, or 'batch' (overrides the config)");
   app.add_option("--window-change", window_change_texts,
-                 "EPOCH:SECONDS: set the FGO window before the 0-based epoch EPOCH of each factor graph, as "
+                 "EPOCH:WINDOW (seconds or batch): set the FGO window before the 0-based epoch EPOCH of each factor graph, as "
                  "canyon-ctl set-window does at run time (repeatable)");
   app.add_option("--sweep", sweep_text, "FGO-TC window sweep, e.g. 1,5,10,30,batch (Fig. 8)");
   app.add_flag("--fixed-only", fixed_only, "evaluate only against truth points marked fixed (RTK fix)");
@@ -73,12 +59,15 @@ int main(int argc, char** argv) {
     }
   }
   if (!window_text.empty()) {
-    run_options.window_s = parseWindow(window_text);
-    if (!run_options.window_s) { std::cerr << "canyon-offline: --window: expected seconds >= 0 or 'batch'\n"; return 2; }
+    try {
+      run_options.window_s = Window::parse(window_text).seconds();
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "canyon-offline: --window: " << e.what() << "\n";
+      return 2;
+    }
   }
   for (const std::string& text : window_change_texts) {
     const auto colon = text.find(':');
-    std::optional<double> window = colon == std::string::npos ? std::nullopt : parseWindow(text.substr(colon + 1));
     int epoch = -1;
     try {
       std::size_t used = 0;
@@ -86,21 +75,28 @@ int main(int argc, char** argv) {
       if (used != colon) epoch = -1;
     } catch (const std::exception&) {
     }
-    if (epoch < 0 || !window) {
-      std::cerr << "canyon-offline: --window-change: '" << text << "' is not EPOCH:SECONDS (epoch >= 0, seconds >= 0 "
-                << "or 'batch')\n";
+    if (colon == std::string::npos || epoch < 0) {
+      std::cerr << "canyon-offline: --window-change: '" << text << "' is not EPOCH:WINDOW (epoch >= 0)\n";
       return 2;
     }
-    run_options.window_changes.push_back({epoch, *window});
+    try {
+      run_options.window_changes.push_back({epoch, Window::parse(text.substr(colon + 1)).seconds()});
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "canyon-offline: --window-change: '" << text << "': " << e.what() << "\n";
+      return 2;
+    }
   }
   std::vector<double> sweep;
   if (!sweep_text.empty()) {
     std::stringstream ss(sweep_text);
     std::string item;
     while (std::getline(ss, item, ',')) {
-      const auto w = parseWindow(item);
-      if (!w) { std::cerr << "canyon-offline: --sweep: '" << item << "' is not seconds >= 0 or 'batch'\n"; return 2; }
-      sweep.push_back(*w);
+      try {
+        sweep.push_back(Window::parse(item).seconds());
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "canyon-offline: --sweep: " << e.what() << "\n";
+        return 2;
+      }
     }
   }
 

@@ -5,7 +5,7 @@
 #include <exception>
 #include <string>
 
-#include "solver/estimation/estimator_options.h"
+#include "solver/core/estimator_options.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

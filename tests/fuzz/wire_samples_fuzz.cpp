@@ -11,7 +11,7 @@
 
 #include "clients/record/wire_rows.h"
 #include "fuzz_bytes.h"
-#include "idl/conversions.h"
+#include "idl/conversions/measurements.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // The robust losses every estimator shares, against values derived by hand: Huber's weight is 1
 // up to the scale k and k/s beyond, Cauchy's 1/(1 + (s/c)^2); each weight is the IRLS weight of
 // its cost, w(s) = cost'(s) / s, and Huber's cost is continuous at k.
-#include "solver/estimation/robust_loss.h"
+#include "solver/core/robust_loss.h"
 
 #include <gtest/gtest.h>
 

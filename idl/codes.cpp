@@ -7,8 +7,12 @@ constexpr std::string_view kEstimatorNames[] = {"ekf-lc", "ekf-tc", "fgo-lc", "f
 constexpr std::string_view kCommandNames[] = {"get_window", "set_window", "enable", "disable",
                                               "reset",      "get_progress"};
 constexpr int kNumCommands = sizeof(kCommandNames) / sizeof(kCommandNames[0]);
+constexpr int kNumEstimators = sizeof(kEstimatorNames) / sizeof(kEstimatorNames[0]);
 }  // namespace
 
+// kEstimatorNames is indexed by estimator code.
+static_assert(canyon_v1_ESTIMATOR_EKF_LC == 0 && canyon_v1_ESTIMATOR_EKF_TC == 1 &&
+              canyon_v1_ESTIMATOR_FGO_LC == 2 && canyon_v1_ESTIMATOR_FGO_TC == 3);
 // kCommandNames is indexed by command code.
 static_assert(canyon_v1_COMMAND_GET_WINDOW == 0 && canyon_v1_COMMAND_SET_WINDOW == 1 &&
               canyon_v1_COMMAND_ENABLE == 2 && canyon_v1_COMMAND_DISABLE == 3 &&
@@ -17,17 +21,15 @@ static_assert(canyon_v1_COMMAND_GET_WINDOW == 0 && canyon_v1_COMMAND_SET_WINDOW 
 std::string_view estimatorName(Estimator e) { return kEstimatorNames[code(e)]; }
 
 std::optional<Estimator> estimatorFromName(std::string_view name) {
-  for (Estimator e : kAllEstimators) {
-    if (estimatorName(e) == name) return e;
+  for (int i = 0; i < kNumEstimators; ++i) {
+    if (kEstimatorNames[i] == name) return static_cast<Estimator>(i);
   }
   return std::nullopt;
 }
 
 std::optional<Estimator> estimatorFromCode(std::uint8_t code) {
-  for (Estimator e : kAllEstimators) {
-    if (wire::code(e) == code) return e;
-  }
-  return std::nullopt;
+  if (code >= kNumEstimators) return std::nullopt;
+  return static_cast<Estimator>(code);
 }
 
 std::string_view commandName(Command c) { return kCommandNames[code(c)]; }

@@ -3,7 +3,8 @@
 // names for command lines and logs. (The system codes map to the solver's GnssSystem, so they live
 // with the conversions: idl/conversions/system_code.h.) *FromCode() returns nullopt for a code
 // this build does not know (a newer peer), so the receiver can refuse the sample with a reason
-// instead of misreading it.
+// instead of misreading it. The list of estimators is the solver's kAllEstimators
+// (solver/estimation/estimator.h); the contract keeps none of its own, only the codes.
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -18,8 +19,6 @@ enum class Estimator : std::uint8_t {
   FgoLc = canyon_v1_ESTIMATOR_FGO_LC,
   FgoTc = canyon_v1_ESTIMATOR_FGO_TC,
 };
-inline constexpr Estimator kAllEstimators[] = {Estimator::EkfLc, Estimator::EkfTc, Estimator::FgoLc,
-                                               Estimator::FgoTc};
 inline std::uint8_t code(Estimator e) { return static_cast<std::uint8_t>(e); }
 // The EKFs filter: they have no window (their window fields are 0 on the wire).
 inline bool isFilter(Estimator e) { return e == Estimator::EkfLc || e == Estimator::EkfTc; }

@@ -27,12 +27,17 @@ TEST(WireCodes, EverySystemHasItsOwnCodeAndComesBack) {
 }
 
 TEST(WireCodes, EstimatorNamesAndCodesRoundTrip) {
-  for (wire::Estimator e : wire::kAllEstimators) {
-    EXPECT_EQ(wire::estimatorFromName(wire::estimatorName(e)), e);
-    EXPECT_EQ(wire::estimatorFromCode(wire::code(e)), e);
+  // The contract keeps no list of estimators (the solver's kAllEstimators is the one): every code
+  // of canyon.idl up to ESTIMATOR_FGO_TC is known and comes back through its name.
+  for (std::uint8_t c = 0; c <= canyon_v1_ESTIMATOR_FGO_TC; ++c) {
+    const auto e = wire::estimatorFromCode(c);
+    ASSERT_TRUE(e.has_value()) << int(c);
+    EXPECT_EQ(wire::code(*e), c);
+    EXPECT_EQ(wire::estimatorFromName(wire::estimatorName(*e)), e);
   }
   EXPECT_EQ(wire::estimatorName(wire::Estimator::FgoTc), "fgo-tc");
   EXPECT_FALSE(wire::estimatorFromName("fgo").has_value());
+  EXPECT_FALSE(wire::estimatorFromCode(canyon_v1_ESTIMATOR_FGO_TC + 1).has_value());
   EXPECT_FALSE(wire::estimatorFromCode(canyon_v1_ESTIMATOR_ALL).has_value());
 }
 

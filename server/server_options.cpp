@@ -234,7 +234,7 @@ std::string describeServerOptions(const ServerOptions& o) {
     << "server_id: \"" << o.server_id << "\"\n"
     << "estimators: [" << estimatorNames(o.estimators) << "]\n"
     << "estimator_config: \"" << o.estimator_config << "\"\n"
-    << "  # in force: smoother.window " << Window::ofSeconds(o.estimator.smoother.window_s).label() << ", retention_s "
+    << "  # in force: smoother.window " << o.estimator.smoother.window.label() << ", retention_s "
     << o.estimator.retention_s << ", gnss.s_uere " << o.estimator.gnss.s_uere << ", backend "
     << (o.estimator.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference") << "\n"
     << "max_vehicles: " << o.max_vehicles << "\n"
@@ -252,7 +252,7 @@ std::string describeServerOptions(const ServerOptions& o) {
 
 std::string describeServerOptionsInline(const ServerOptions& o) {
   std::ostringstream s;
-  s << "estimators " << estimatorNames(o.estimators) << ", window " << Window::ofSeconds(o.estimator.smoother.window_s).label()
+  s << "estimators " << estimatorNames(o.estimators) << ", window " << o.estimator.smoother.window.label()
     << ", retention " << o.estimator.retention_s << " s, "
     << (o.estimator_config.empty() ? std::string("built-in estimator defaults") : "estimator config " + o.estimator_config)
     << ", max " << o.max_vehicles << " vehicles, IMU hold " << o.alignment.imu_hold_s << " s, reorder window "

@@ -19,7 +19,7 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     s.latency = LatencyWindow(options_.latency_samples);
-    s.window_s = isFactorGraph(kind) ? options_.estimator.smoother.window_s : 0.0;
+    if (isFactorGraph(kind)) s.window = options_.estimator.smoother.window;
   }
   for (EstimatorKind kind : options_.estimators) start(kind);
 }
@@ -27,14 +27,14 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
 void VehicleSession::start(EstimatorKind kind) {
   Slot& s = slot(kind);
   s.estimator = Estimator::create(kind, options_.estimator);
-  if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(s.window_s);
+  if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(*s.window);
 }
 
 void VehicleSession::retire(EstimatorKind kind) {
   const Slot& s = slot(kind);
   if (!s.estimator || !isFactorGraph(kind)) return;
   const std::uint8_t mask = couplingOf(kind) == Coupling::Tight ? systems_seen_ : std::uint8_t{0};
-  RetiredWindow r{kind, s.window_s, mask, s.estimator->heldStates()};
+  RetiredWindow r{kind, s.windowSeconds(), mask, s.estimator->heldStates()};
   if (!r.states.empty()) retired_.push_back(std::move(r));
 }
 
@@ -101,7 +101,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
     if (!s.estimator || couplingOf(kind) != wanted) continue;
     EstimatorOutcome e;
     e.kind = kind;
-    e.window_s = s.window_s;
+    e.window_s = s.windowSeconds();
     if (const auto* pr = std::get_if<PseudorangeEpoch>(&epoch.data)) {
       e.result = s.estimator->addPseudoranges(*pr);
     } else {
@@ -117,7 +117,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
   step.epochs.push_back(std::move(outcome));
 }
 
-double VehicleSession::window(EstimatorKind kind) const { return slot(kind).window_s; }
+double VehicleSession::window(EstimatorKind kind) const { return slot(kind).windowSeconds(); }
 
 const Estimator* VehicleSession::estimator(EstimatorKind kind) const { return slot(kind).estimator.get(); }
 
@@ -125,12 +125,12 @@ ControlOutcome VehicleSession::describe(std::optional<EstimatorKind> kind) const
   ControlOutcome out;
   out.ok = true;
   if (kind) {
-    out.window_s = slot(*kind).window_s;
+    out.window_s = slot(*kind).windowSeconds();
     out.enabled = slot(*kind).estimator != nullptr;
     return out;
   }
   // All four: the window of the factor graphs (fgo-tc's when they differ), enabled if any is.
-  out.window_s = slot(EstimatorKind::FgoTc).window_s;
+  out.window_s = slot(EstimatorKind::FgoTc).windowSeconds();
   for (EstimatorKind k : kAllEstimators) out.enabled = out.enabled || slot(k).estimator != nullptr;
   return out;
 }
@@ -157,12 +157,13 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
         return refuse(fmt::format("window {} is not a number of seconds >= 0 (or batch)", order.window_s));
       if (order.estimator && !isFactorGraph(*order.estimator))
         return refuse(fmt::format("{} is a filter: it has no window", estimatorName(*order.estimator)));
+      const Window window = Window::ofSeconds(order.window_s);  // checked above
       for (EstimatorKind k : targets) {
         if (!isFactorGraph(k)) continue;
         Slot& s = slot(k);
-        s.window_s = order.window_s;
+        s.window = window;
         // Takes effect at the estimator's next update, i.e. before the next epoch.
-        if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(order.window_s);
+        if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(window);
       }
       break;
     }
@@ -200,7 +201,7 @@ std::vector<EstimatorState> VehicleSession::estimatorStates() const {
     EstimatorState st;
     st.kind = kind;
     st.enabled = s.estimator != nullptr;
-    st.window_s = s.window_s;
+    st.window_s = s.windowSeconds();
     st.updates = s.updates;
     st.latency_p50_s = s.latency.percentile(50);
     st.latency_p99_s = s.latency.percentile(99);

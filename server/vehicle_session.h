@@ -107,7 +107,8 @@ class VehicleSession {
  private:
   struct Slot {
     std::unique_ptr<Estimator> estimator;  // null: disabled
-    double window_s = 0;
+    std::optional<Window> window;          // a factor graph's, kept while it is disabled; none for a filter
+    double windowSeconds() const { return window ? window->seconds() : 0.0; }  // the reports' form
     LatencyWindow latency;
     std::uint64_t updates = 0;
   };

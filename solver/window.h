@@ -3,8 +3,8 @@
 // of it). The one text form users write and read, wherever it is written (ctl, the server's
 // options, canyon-offline, the YAML config): "batch" or a finite number of seconds >= 0 ("30",
 // "2.5"). "inf" is not a window: it is refused with a hint to write "batch".
-// Inside the smoothers the window is a double, infinity for batch (ages compare against it
-// directly); seconds() and ofSeconds() are that form.
+// The smoothers carry it too (SmootherOptions::window, Smoother::window()); where arithmetic
+// needs a number, seconds() is infinity for batch, and ofSeconds() takes that form back.
 #include <string>
 #include <string_view>
 

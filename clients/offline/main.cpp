@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   }
   if (!window_text.empty()) {
     try {
-      run_options.window_s = Window::parse(window_text).seconds();
+      run_options.window = Window::parse(window_text);
     } catch (const std::invalid_argument& e) {
       std::cerr << "canyon-offline: --window: " << e.what() << "\n";
       return 2;
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     try {
-      run_options.window_changes.push_back({epoch, Window::parse(text.substr(colon + 1)).seconds()});
+      run_options.window_changes.push_back({epoch, Window::parse(text.substr(colon + 1))});
     } catch (const std::invalid_argument& e) {
       std::cerr << "canyon-offline: --window-change: '" << text << "': " << e.what() << "\n";
       return 2;
@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
     for (double w : sweep) {
       OfflineRunOptions o;
       o.estimators = {EstimatorKind::FgoTc};
-      o.window_s = w;
+      o.window = Window::ofSeconds(w);
       const OfflineRun r = runOffline(log.records, options, o);
       sweep_rt.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::RealTime, fixed_only, windowLabel(w)));
       sweep_sm.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::Smoothed, fixed_only, windowLabel(w)));

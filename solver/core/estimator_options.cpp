@@ -147,7 +147,7 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     const std::string window = s.text("window");
     if (!window.empty()) {
       try {
-        o.smoother.window_s = Window::parse(window).seconds();
+        o.smoother.window = Window::parse(window);
       } catch (const std::invalid_argument&) {
         s.fail("smoother.window", "must be a number of seconds >= 0 or \"batch\"");
       }

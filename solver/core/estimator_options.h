@@ -8,6 +8,7 @@
 #include "solver/core/imu_integration.h"
 #include "solver/core/robust_loss.h"
 #include "solver/gnss/weighting.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -46,7 +47,7 @@ enum class SmootherBackend { Reference, Incremental };
 
 struct SmootherOptions {
   SmootherBackend backend = SmootherBackend::Incremental;
-  double window_s = std::numeric_limits<double>::infinity();  // states older than newest - window leave
+  Window window = Window::batch();   // states older than newest - window leave (the start value)
   int max_iterations = 10;           // Gauss-Newton / LM iterations per epoch
   bool levenberg_marquardt = true;   // false: plain Gauss-Newton
   double initial_lambda = 1e-5;      // LM damping, relative to diag(H)

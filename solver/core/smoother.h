@@ -9,6 +9,7 @@
 
 #include "solver/core/factor.h"
 #include "solver/time.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -32,6 +33,7 @@ struct DepartedState {
 
 class Smoother {
  public:
+  explicit Smoother(Window window) : window_(window) {}
   virtual ~Smoother() = default;
   // States must be added with increasing keys and non-decreasing times.
   virtual void addState(StateKey key, GpsNanos time, const VecX& initial) = 0;
@@ -52,9 +54,10 @@ class Smoother {
   // Applies the window (marginalising or restoring states), then optimises the active states.
   virtual SmootherSummary update() = 0;
 
-  // Window length in seconds (infinity = batch). Takes effect at the next update().
-  virtual void setWindow(double seconds) = 0;
-  virtual double window() const = 0;
+  // The window in force; a new one takes effect at the next update(). Every smoother has one,
+  // kept here (the one copy: SmootherOptions::window is only where it starts).
+  void setWindow(Window window) { window_ = window; }
+  Window window() const { return window_; }
 
   virtual bool isActive(StateKey key) const = 0;
   virtual const VecX& value(StateKey key) const = 0;
@@ -67,6 +70,9 @@ class Smoother {
   virtual MatX marginalCovariance(StateKey key) const = 0;
   // States that left the window since the last call, oldest first.
   virtual std::vector<DepartedState> takeDeparted() = 0;
+
+ private:
+  Window window_;
 };
 
 }  // namespace canyon

@@ -17,6 +17,7 @@
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
 #include "solver/measurements.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -90,9 +91,9 @@ class Estimator {
   EpochResult addPseudoranges(const PseudorangeEpoch& epoch);
   EpochResult addFix(const PositionFix& fix);
 
-  // Window in seconds (infinity = batch) for reports. Only a factor graph has one (it is its
-  // smoother's; FgoEstimator::setWindow changes it); a filter reports 0 and cannot be given one.
-  virtual double window() const { return 0; }
+  // The window, for reports. Only a factor graph has one (it is its smoother's;
+  // FgoEstimator::setWindow changes it); a filter has none and cannot be given one.
+  virtual std::optional<Window> window() const { return std::nullopt; }
   // Every state still held (FGO: the window; EKF: the current state), oldest first.
   virtual std::vector<StateEstimate> heldStates() const = 0;
 

@@ -20,8 +20,8 @@ class FgoEstimator final : public Estimator {
  public:
   FgoEstimator(EstimatorKind kind, const EstimatorOptions& options);
   // The window is the smoother's; it takes effect at the next update.
-  void setWindow(double seconds) { smoother_->setWindow(seconds); }
-  double window() const override { return smoother_->window(); }
+  void setWindow(Window window) { smoother_->setWindow(window); }
+  std::optional<Window> window() const override { return smoother_->window(); }
   std::vector<StateEstimate> heldStates() const override;
   const Smoother& smoother() const { return *smoother_; }
   // The estimator as a factor graph, or nullptr for a filter (which has no window to set).

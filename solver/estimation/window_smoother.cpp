@@ -16,7 +16,7 @@ constexpr double kWindowToleranceS = 1e-3;
 }
 
 WindowSmoother::WindowSmoother(SmootherOptions options, double retention_s)
-    : options_(options), retention_s_(retention_s) {}
+    : Smoother(options.window), options_(options), retention_s_(retention_s) {}
 
 void WindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial) {
   if (!states_.empty() && (key <= states_.rbegin()->first || time < states_.rbegin()->second.time))
@@ -166,7 +166,7 @@ void WindowSmoother::applyWindow(SmootherSummary& summary) {
   if (states_.empty()) return;
   const GpsNanos newest = states_.rbegin()->second.time;
   auto outside = [&](GpsNanos t) {
-    return std::isfinite(options_.window_s) && secondsBetween(t, newest) > options_.window_s + kWindowToleranceS;
+    return !window().isBatch() && secondsBetween(t, newest) > window().seconds() + kWindowToleranceS;
   };
   // Grow: bring back the most recent marginalisations whose state fits the window again. A
   // prior in history is only restorable while the prior it produced is still in the graph.

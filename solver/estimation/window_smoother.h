@@ -31,9 +31,6 @@ class WindowSmoother final : public Smoother {
   // Applies the window (marginalising or restoring states), then optimises the active states.
   SmootherSummary update() override;
 
-  // Window length in seconds (infinity = batch). Takes effect at the next update().
-  void setWindow(double seconds) override { options_.window_s = seconds; }
-  double window() const override { return options_.window_s; }
   void setMaxIterations(int n) { options_.max_iterations = n; }
 
   bool isActive(StateKey key) const override { return states_.count(key) > 0; }

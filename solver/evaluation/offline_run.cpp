@@ -28,7 +28,7 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   for (EstimatorKind k : run_options.estimators) {
     estimators.push_back(Estimator::create(k, options));
     FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators.back().get());
-    if (run_options.window_s && fgo) fgo->setWindow(*run_options.window_s);
+    if (run_options.window && fgo) fgo->setWindow(*run_options.window);
     EstimatorRun run;
     run.kind = k;
     out.runs.push_back(std::move(run));
@@ -49,7 +49,7 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators[i].get());
     if (!fgo) return;
     for (const WindowChange& c : run_options.window_changes)
-      if (c.before_epoch == offered[i]) fgo->setWindow(c.window_s);
+      if (c.before_epoch == offered[i]) fgo->setWindow(c.window);
   };
 
   for (const LogRecord& record : records) {
@@ -77,7 +77,8 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   }
   for (size_t i = 0; i < estimators.size(); ++i) {
     EstimatorRun& run = out.runs[i];
-    run.window_s = estimators[i]->window();
+    const std::optional<Window> window = estimators[i]->window();
+    run.window_s = window ? window->seconds() : 0.0;
     if (isFactorGraph(run.kind)) {
       for (const StateEstimate& s : estimators[i]->heldStates()) run.smoothed.push_back(s);
     } else {

@@ -30,12 +30,12 @@ struct EstimatorRun {
 // the estimator), for reproducing a runtime change offline.
 struct WindowChange {
   int before_epoch = 0;
-  double window_s = 0;
+  Window window = Window::batch();
 };
 
 struct OfflineRunOptions {
   std::vector<EstimatorKind> estimators{std::begin(kAllEstimators), std::end(kAllEstimators)};
-  std::optional<double> window_s;           // overrides options.smoother.window_s for the FGOs
+  std::optional<Window> window;             // overrides options.smoother.window for the FGOs
   std::vector<WindowChange> window_changes; // applied to the FGOs
 };
 

@@ -56,9 +56,7 @@ void keepJacobiansIfClose(const LinearizedRows& old_rows, LinearizedRows& new_ro
 }  // namespace
 
 IncrementalSmoother::IncrementalSmoother(SmootherOptions options, double retention_s)
-    : options_(options), retention_s_(retention_s) {
-  if (std::isnan(options_.window_s) || options_.window_s < 0)
-    throw std::invalid_argument("smoother window must be >= 0 seconds (infinity: batch)");
+    : Smoother(options.window), options_(options), retention_s_(retention_s) {
   if (options_.max_iterations < 1) throw std::invalid_argument("smoother max_iterations must be at least 1");
   if (options_.refactor_every < 1) throw std::invalid_argument("smoother refactor_every must be at least 1");
   if (!(options_.relinearize_threshold > 0)) throw std::invalid_argument("smoother relinearize_threshold must be positive");
@@ -129,16 +127,11 @@ void IncrementalSmoother::removeFactor(const FactorPtr& factor) {
   throw std::invalid_argument("the factor to remove is not active");
 }
 
-void IncrementalSmoother::setWindow(double seconds) {
-  if (std::isnan(seconds) || seconds < 0) throw std::invalid_argument("smoother window must be >= 0 seconds (infinity: batch)");
-  options_.window_s = seconds;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Bookkeeping
 
 bool IncrementalSmoother::outside(GpsNanos t, GpsNanos newest) const {
-  return std::isfinite(options_.window_s) && secondsBetween(t, newest) > options_.window_s + kWindowToleranceS;
+  return !window().isBatch() && secondsBetween(t, newest) > window().seconds() + kWindowToleranceS;
 }
 
 IncrementalSmoother::FactorId IncrementalSmoother::registerFactor(FactorPtr factor) {
@@ -218,7 +211,7 @@ void IncrementalSmoother::refreshReach(const StateRecord& s) {
 }
 
 int IncrementalSmoother::expectedDepartures(const std::vector<StateKey>& layout) const {
-  if (!std::isfinite(options_.window_s) || layout.size() < 2) return 0;
+  if (window().isBatch() || layout.size() < 2) return 0;
   // Spacing of the recent states, to see which states leave before the next refactorisation.
   auto last = states_.rbegin();
   const GpsNanos newest = last->second.time;

@@ -55,9 +55,6 @@ class IncrementalSmoother final : public Smoother {
   void removeFactor(const FactorPtr& factor) override;
   SmootherSummary update() override;
 
-  // Window length in seconds (infinity = batch, must not be negative). Takes effect at the next update().
-  void setWindow(double seconds) override;
-  double window() const override { return options_.window_s; }
   void setMaxIterations(int n) { options_.max_iterations = n; }
 
   bool isActive(StateKey key) const override { return states_.count(key) > 0; }

@@ -6,6 +6,8 @@
 // stale) fails, where orderings with slack would let it through.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -64,7 +66,7 @@ std::pair<double, double> meansOnCommonEpochs(const OfflineRun& run, EstimatorKi
 TEST(BundledScenario, BatchSmoothedFgoTcIsMoreAccurateThanEkfTc) {
   OfflineRunOptions o;
   o.estimators = {EstimatorKind::EkfLc, EstimatorKind::EkfTc, EstimatorKind::FgoTc};
-  o.window_s = std::numeric_limits<double>::infinity();
+  o.window = Window::batch();
   const OfflineRun run = runOffline(bundled().records, defaults(), o);
   const double ekf_lc = meanError(run, EstimatorKind::EkfLc, EstimateKind::RealTime);
   const double ekf_tc = meanError(run, EstimatorKind::EkfTc, EstimateKind::RealTime);
@@ -83,7 +85,7 @@ TEST(BundledScenario, FgoTcWindowSweepDoesNotGetWorseFromOneSecondToBatch) {
   for (double w : windows) {
     OfflineRunOptions o;
     o.estimators = {EstimatorKind::FgoTc};
-    o.window_s = w;
+    o.window = Window::ofSeconds(w);
     const OfflineRun run = runOffline(bundled().records, defaults(), o);
     smoothed.push_back(meanError(run, EstimatorKind::FgoTc, EstimateKind::Smoothed));
     std::printf("fgo-tc window %s: smoothed 2D mean %.2f m\n", windowLabel(w).c_str(), smoothed.back());

@@ -51,7 +51,7 @@ struct CeresWindowSmoother::Entry {
   std::unique_ptr<FactorCost> cost;
 };
 
-CeresWindowSmoother::CeresWindowSmoother(CeresPeerOptions options) : options_(options) {}
+CeresWindowSmoother::CeresWindowSmoother(CeresPeerOptions options) : Smoother(options.window), options_(options) {}
 CeresWindowSmoother::~CeresWindowSmoother() = default;
 
 void CeresWindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial) {
@@ -105,8 +105,8 @@ SmootherSummary CeresWindowSmoother::update() {
   SmootherSummary summary;
   if (states_.empty()) return summary;
   const GpsNanos newest = states_.rbegin()->second.time;
-  while (states_.size() > 1 && std::isfinite(options_.window_s) &&
-         secondsBetween(states_.begin()->second.time, newest) > options_.window_s + kWindowToleranceS)
+  while (states_.size() > 1 && !window().isBatch() &&
+         secondsBetween(states_.begin()->second.time, newest) > window().seconds() + kWindowToleranceS)
     marginalizeOldest(), ++summary.marginalized;
 
   ceres::Problem::Options problem_options;

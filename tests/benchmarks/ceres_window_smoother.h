@@ -15,7 +15,7 @@
 namespace canyon::bench {
 
 struct CeresPeerOptions {
-  double window_s = 0;            // infinity: batch
+  Window window = Window::batch();
   int max_iterations = 10;        // as the reference smoother
   double parameter_tolerance = 1e-12;  // relative step: with ECEF-sized states (6e6 m) about 6 um
   double function_tolerance = 1e-12;
@@ -29,8 +29,6 @@ class CeresWindowSmoother final : public Smoother {
   void addState(StateKey key, GpsNanos time, const VecX& initial) override;
   void addFactor(FactorPtr factor) override;
   SmootherSummary update() override;
-  void setWindow(double seconds) override { options_.window_s = seconds; }
-  double window() const override { return options_.window_s; }
   bool isActive(StateKey key) const override { return states_.count(key) > 0; }
   const VecX& value(StateKey key) const override { return states_.at(key).value; }
   GpsNanos time(StateKey key) const override { return states_.at(key).time; }

@@ -33,7 +33,7 @@ std::string solverName(Solver s) {
 
 std::unique_ptr<Smoother> makeSolver(Solver s, double window_s, const EstimatorOptions& options) {
   SmootherOptions o = options.smoother;
-  o.window_s = window_s;
+  o.window = Window::ofSeconds(window_s);
   switch (s) {
     case Solver::IncrementalCholesky:
       o.linear_solver = LinearSolverKind::Cholesky;
@@ -45,7 +45,7 @@ std::unique_ptr<Smoother> makeSolver(Solver s, double window_s, const EstimatorO
       return std::make_unique<WindowSmoother>(o, options.retention_s);
     case Solver::Ceres: {
       CeresPeerOptions c;
-      c.window_s = window_s;
+      c.window = o.window;
       c.max_iterations = o.max_iterations;
       return std::make_unique<CeresWindowSmoother>(c);
     }

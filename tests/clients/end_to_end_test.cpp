@@ -8,6 +8,8 @@
 // Loopback config, its own domain
 // (client test domain + 1). Skips, saying why, when a program it needs is not built.
 #include <gtest/gtest.h>
+
+#include "solver/window.h"
 #include <signal.h>
 
 #include <algorithm>
@@ -160,10 +162,10 @@ TEST(EndToEnd, CtlWindowChangeShowsInTheReplyTheNextStatusAndTheRecordedEstimate
     if (recordKind(r) == RecordKind::Gnss && recordTime(r) < *switched_at) ++epochs_before;
   auto offlineWithChangeBefore = [&](int epoch) {
     EstimatorOptions options;
-    options.smoother.window_s = kOldWindow;
+    options.smoother.window = Window::ofSeconds(kOldWindow);
     OfflineRunOptions run;
     run.estimators = {EstimatorKind::FgoTc};
-    run.window_changes = {{epoch, kNewWindow}};
+    run.window_changes = {{epoch, Window::ofSeconds(kNewWindow)}};
     return runOffline(log.records, options, run).runs[0].smoothed;
   };
   const std::vector<StateEstimate> smoothed = offlineWithChangeBefore(epochs_before);

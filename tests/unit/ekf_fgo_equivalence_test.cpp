@@ -3,6 +3,8 @@
 // EKF's prediction is the EKF, epoch by epoch. This pins EKF and FGO to one model.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cstdio>
 #include <limits>
 
@@ -24,7 +26,7 @@ const SimulatedLog& shortCanyonDrive() {
 
 void expectFgoEqualsEkf(EstimatorKind ekf, EstimatorKind fgo) {
   EstimatorOptions options;
-  options.smoother.window_s = 1.0;
+  options.smoother.window = Window::ofSeconds(1.0);
   options.smoother.max_iterations = 1;
   options.smoother.levenberg_marquardt = false;
   // Each factor stays linearised where it was first linearised, as the EKF's measurements are at
@@ -93,7 +95,7 @@ TEST(EkfLikeEstimator, LinearLooselyCoupledFilterEstimateDoesNotDependOnWindow) 
     SCOPED_TRACE("window " + std::to_string(window));
     OfflineRunOptions fgo;
     fgo.estimators = {EstimatorKind::FgoLc};
-    fgo.window_s = window;
+    fgo.window = Window::ofSeconds(window);
     const std::vector<StateEstimate> newest = runOffline(records, options, fgo).runs[0].realtime;
     ASSERT_EQ(newest.size(), filter.size());
     double worst = 0;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -54,7 +56,7 @@ const std::vector<Option>& everyOption() {
       {"gnss.weighting.a", "30", [](O o) { return o.gnss.pseudorange.a; }},
       {"gnss.weighting.min_elevation_deg", "10", [](O o) { return o.gnss.pseudorange.min_elevation; }},
       {"imu.max_gap_s", "0.2", [](O o) { return o.imu.max_gap_s; }},
-      {"smoother.window", "30", [](O o) { return o.smoother.window_s; }},
+      {"smoother.window", "30", [](O o) { return o.smoother.window.seconds(); }},
       {"smoother.max_iterations", "3", [](O o) { return o.smoother.max_iterations; }},
       {"smoother.levenberg_marquardt", "false", [](O o) { return o.smoother.levenberg_marquardt; }},
       {"smoother.initial_lambda", "1e-3", [](O o) { return o.smoother.initial_lambda; }},
@@ -112,7 +114,7 @@ TEST(EstimatorOptions, EveryListedKeySetsItsOwnFieldAndNoOther) {
 TEST(EstimatorOptions, ValuesOverrideDefaults) {
   const EstimatorOptions o = parseEstimatorOptions(
       "smoother: {window: 30, linear_solver: qr}\ngnss: {pseudorange_loss: {kind: huber, scale: 2}}\n", "test");
-  EXPECT_EQ(o.smoother.window_s, 30.0);
+  EXPECT_EQ(o.smoother.window, Window::ofSeconds(30));
   EXPECT_EQ(o.smoother.linear_solver, LinearSolverKind::QR);
   EXPECT_EQ(o.gnss.pseudorange_loss.kind, LossKind::Huber);
   EXPECT_EQ(o.gnss.pseudorange_loss.scale, 2.0);

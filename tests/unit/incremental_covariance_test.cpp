@@ -3,6 +3,8 @@
 // which inverts the window's information from scratch, for both linear paths.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include "incremental_test_graphs.h"
 #include "solver/estimation/window_smoother.h"
 #include "solver/incremental/incremental_smoother.h"
@@ -21,7 +23,7 @@ TEST_P(IncrementalCovariance, NewestAndMiddleStatesEqualTheReferences) {
   g.epochs = 30;
   const auto graph = makeTcGraph(g);
   SmootherOptions o;
-  o.window_s = 10.0;
+  o.window = Window::ofSeconds(10.0);
   o.linear_solver = GetParam();
   WindowSmoother reference(o);
   IncrementalSmoother incremental(o);

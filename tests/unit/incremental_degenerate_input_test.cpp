@@ -5,6 +5,8 @@
 // deficiency until data determines it.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <string>
 
@@ -106,8 +108,8 @@ TEST_F(IncrementalDegenerateInput, RefusesStatesOutOfOrderOrNotFinite) {
   bad(2) = std::numeric_limits<double>::infinity();
   EXPECT_NE(refusal([&] { smoother.addState(1, graph[1].time, bad); }).find("not finite"), std::string::npos);
   EXPECT_NE(refusal([&] { smoother.addState(0, graph[1].time, smoother.value(0)); }).find("increasing"), std::string::npos);
-  EXPECT_NE(refusal([&] { smoother.setWindow(-1.0); }).find("window"), std::string::npos);
-  EXPECT_NE(refusal([&] { smoother.setWindow(std::nan("")); }).find("window"), std::string::npos);
+  EXPECT_NE(refusal([&] { smoother.setWindow(Window::ofSeconds(-1.0)); }).find("window"), std::string::npos);
+  EXPECT_NE(refusal([&] { smoother.setWindow(Window::ofSeconds(std::nan(""))); }).find("window"), std::string::npos);
 }
 
 TEST(IncrementalDegenerateOutage, MinutesWithTwoSatellitesStayFiniteAndRecover) {
@@ -118,7 +120,7 @@ TEST(IncrementalDegenerateOutage, MinutesWithTwoSatellitesStayFiniteAndRecover) 
   // Epochs 40 to 219: only two satellites (three minutes with fewer than four).
   for (int k = 40; k < 220; ++k) graph[k].factors.resize(2);
   SmootherOptions o;
-  o.window_s = 20.0;
+  o.window = Window::ofSeconds(20.0);
   WindowSmoother reference(o, 600.0);
   IncrementalSmoother incremental(o, 600.0);
   double gap_with_data = 0, sigma_before = 0, sigma_outage = 0;

@@ -3,6 +3,8 @@
 // across runtime window changes; and the two paths agree with each other to a micrometre.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <map>
 
 #include "incremental_test_graphs.h"
@@ -21,7 +23,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 SmootherOptions smootherOptions(double window, LinearSolverKind kind) {
   SmootherOptions o;
-  o.window_s = window;
+  o.window = Window::ofSeconds(window);
   o.linear_solver = kind;
   return o;
 }
@@ -51,8 +53,8 @@ Gap runPair(Smoother& a, Smoother& b, const std::vector<GraphEpoch>& graph,
   Gap gap;
   for (size_t k = 0; k < graph.size(); ++k) {
     if (auto c = window_changes.find(k); c != window_changes.end()) {
-      a.setWindow(c->second);
-      b.setWindow(c->second);
+      a.setWindow(Window::ofSeconds(c->second));
+      b.setWindow(Window::ofSeconds(c->second));
     }
     feedEpoch(a, graph[k]);
     feedEpoch(b, graph[k]);

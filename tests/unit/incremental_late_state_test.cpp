@@ -3,6 +3,8 @@
 // estimate as the reference smoother; removing or inserting what is not there is refused.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include "incremental_test_graphs.h"
 #include "solver/estimation/window_smoother.h"
 #include "solver/factors/pseudorange_factor.h"
@@ -32,7 +34,7 @@ TEST(IncrementalLateState, InsertedBetweenTwoStatesMatchesTheReference) {
   g.key_stride = 10;  // epoch k has key 10 k: room for a state between two
   const auto graph = makeTcGraph(g);
   SmootherOptions o;
-  o.window_s = 10.0;
+  o.window = Window::ofSeconds(10.0);
   WindowSmoother reference(o);
   IncrementalSmoother incremental(o);
   const std::vector<Smoother*> both{&reference, &incremental};

@@ -5,6 +5,8 @@
 // the test short; the smoother sees the same number of states and factors either way.)
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <algorithm>
 #include <string>
 
@@ -33,7 +35,7 @@ TEST_P(IncrementalMemory, TwoHourRunStaysFlatAfterTheRetentionHorizon) {
   EstimatorOptions options;
   options.smoother.backend = SmootherBackend::Incremental;
   options.smoother.linear_solver = GetParam();
-  options.smoother.window_s = 30;
+  options.smoother.window = Window::ofSeconds(30);
   options.retention_s = 600;
   auto estimator = Estimator::create(EstimatorKind::FgoTc, options);
   const auto& smoother = dynamic_cast<const IncrementalSmoother&>(dynamic_cast<FgoEstimator&>(*estimator).smoother());

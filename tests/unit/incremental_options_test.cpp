@@ -3,6 +3,8 @@
 // backend asked for.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <stdexcept>
 
 #include "solver/estimation/smoother_factory.h"
@@ -51,9 +53,8 @@ TEST(IncrementalOptions, TheSmootherRefusesInconsistentOptions) {
   SmootherOptions o;
   o.relinearize_threshold = 0;
   EXPECT_THROW(IncrementalSmoother{o}, std::invalid_argument);
-  o = SmootherOptions{};
-  o.window_s = -1;
-  EXPECT_THROW(IncrementalSmoother{o}, std::invalid_argument);
+  // A negative window cannot even be written into the options.
+  EXPECT_THROW(o.window = Window::ofSeconds(-1), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // changes are really taken: the robust estimate is nearer the truth than the plain one.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include "incremental_test_graphs.h"
 #include "solver/estimation/window_smoother.h"
 #include "solver/incremental/incremental_smoother.h"
@@ -53,7 +55,7 @@ TEST_P(IncrementalRobustLoss, MatchesTheReferenceOnGraphsWithOutliers) {
   const auto graph = makeTcGraph(outlierGraph(GetParam().loss));
   for (double window : {5.0, kInf}) {
     SmootherOptions o;
-    o.window_s = window;
+    o.window = Window::ofSeconds(window);
     o.linear_solver = GetParam().kind;
     o.max_iterations = 50;  // IRLS converges linearly: let both reach the fixed point
     o.step_tolerance = 1e-7;

@@ -5,6 +5,8 @@
 // the two linear paths agree with each other to a micrometre.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <limits>
 #include <map>
 #include <string>
@@ -67,7 +69,7 @@ Gap compare(const Windows& reference, const Windows& incremental) {
 TEST(IncrementalOnTheSimulatedCanyon, EveryWindowStateMatchesTheReferenceAtWindowsOneToBatch) {
   for (double window : {1.0, 5.0, 10.0, 30.0, kInf}) {
     OfflineRunOptions run;
-    run.window_s = window;
+    run.window = Window::ofSeconds(window);
     const Windows reference = runFgoTc(SmootherBackend::Reference, LinearSolverKind::Cholesky, run);
     ASSERT_GT(reference.size(), 140u);
     std::map<LinearSolverKind, Windows> paths;
@@ -90,8 +92,8 @@ TEST(IncrementalOnTheSimulatedCanyon, EveryWindowStateMatchesTheReferenceAtWindo
 TEST(IncrementalOnTheSimulatedCanyon, EveryWindowStateMatchesTheReferenceAcrossRuntimeWindowChanges) {
   // 30 -> 5 -> 60 -> batch -> 10, each between two epochs; growing back restores from history.
   OfflineRunOptions run;
-  run.window_s = 30.0;
-  run.window_changes = {{40, 5.0}, {70, 60.0}, {105, kInf}, {135, 10.0}};
+  run.window = Window::ofSeconds(30.0);
+  run.window_changes = {{40, Window::ofSeconds(5)}, {70, Window::ofSeconds(60)}, {105, Window::batch()}, {135, Window::ofSeconds(10)}};
   const Windows reference = runFgoTc(SmootherBackend::Reference, LinearSolverKind::Cholesky, run);
   std::map<LinearSolverKind, Windows> paths;
   for (LinearSolverKind kind : {LinearSolverKind::Cholesky, LinearSolverKind::QR}) {

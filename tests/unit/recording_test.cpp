@@ -3,6 +3,8 @@
 // malformed row is rejected with file:line and the column at fault.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -332,7 +334,7 @@ TEST(RecordedRuns, AnOfflineRunThroughARecordingGivesTheSameTable) {
   scenario.imu.enabled = false;
   const SimulatedLog log = simulate(scenario);
   OfflineRunOptions options;
-  options.window_s = 5;
+  options.window = Window::ofSeconds(5);
   const OfflineRun run = runOffline(log.records, EstimatorOptions{}, options);
 
   TempDir dir;

@@ -4,6 +4,8 @@
 // the memory forgets the least recently used client first.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -18,7 +20,7 @@ namespace {
 
 SessionOptions defaults() {
   SessionOptions o;
-  o.estimator.smoother.window_s = 30;
+  o.estimator.smoother.window = Window::ofSeconds(30);
   return o;
 }
 

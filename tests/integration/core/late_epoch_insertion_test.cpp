@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -63,7 +65,7 @@ std::vector<EpochResult> feed(Estimator& e, const std::vector<LogRecord>& record
 // The reference smoother (WindowSmoother), whose insertion these tests hold to the offline runner.
 EstimatorOptions withWindow(double window_s) {
   EstimatorOptions o;
-  o.smoother.window_s = window_s;
+  o.smoother.window = Window::ofSeconds(window_s);
   o.smoother.backend = SmootherBackend::Reference;
   return o;
 }
@@ -189,7 +191,7 @@ TEST(LateEpochInsertion, EpochOlderThanTheWindowTailIsRefusedAsLate) { expectRef
 // in-order run with the same backend.
 EstimatorOptions incremental(double window_s) {
   EstimatorOptions o;
-  o.smoother.window_s = window_s;
+  o.smoother.window = Window::ofSeconds(window_s);
   o.smoother.backend = SmootherBackend::Incremental;
   return o;
 }

@@ -2,6 +2,8 @@
 // bad files and overrides are refused with the file, the key and the reason.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -47,14 +49,14 @@ TEST(ServerOptions, UnknownKeysWrongTypesAndRangesNameFileAndKey) {
 TEST(ServerOptions, RelativeEstimatorConfigIsReadFromTheConfigsDirectory) {
   const ServerOptions o = parseServerOptions("estimator_config: canyon.yaml\n", "server.yaml", kConfigDir);
   EXPECT_EQ(std::filesystem::path(o.estimator_config), std::filesystem::path(kConfigDir) / "canyon.yaml");
-  EXPECT_TRUE(std::isinf(o.estimator.smoother.window_s)) << "canyon.yaml says batch";
+  EXPECT_TRUE(o.estimator.smoother.window.isBatch()) << "canyon.yaml says batch";
 }
 
 TEST(ServerOptions, OverridesSetSingleEstimatorKeysWithTheEstimatorConfigsChecks) {
   const EstimatorOptions o =
       loadEstimatorOptionsWithOverrides(kConfigDir + "/canyon.yaml", {"gnss.s_uere=5", "smoother.window=30"});
   EXPECT_EQ(o.gnss.s_uere, 5.0);
-  EXPECT_EQ(o.smoother.window_s, 30.0);
+  EXPECT_EQ(o.smoother.window, Window::ofSeconds(30));
   const EstimatorOptions from_defaults = loadEstimatorOptionsWithOverrides("", {"retention_s=60"});
   EXPECT_EQ(from_defaults.retention_s, 60.0);
   EXPECT_NE(errorOf([] { loadEstimatorOptionsWithOverrides("", {"gnss.s_uerr=5"}); }).find("s_uerr"),

@@ -2,6 +2,8 @@
 // window, invalid windows are refused with the reason, disable/enable/reset do what they say.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <limits>
 
@@ -14,7 +16,7 @@ constexpr double kBatch = std::numeric_limits<double>::infinity();
 
 SessionOptions defaults() {
   SessionOptions o;
-  o.estimator.smoother.window_s = 30;
+  o.estimator.smoother.window = Window::ofSeconds(30);
   return o;
 }
 
@@ -24,7 +26,7 @@ TEST(SessionControl, SetWindowReportsTheWindowNowInForceAndGetWindowReadsIt) {
   ASSERT_TRUE(set.ok) << set.reason;
   EXPECT_EQ(set.window_s, 10.0);
   EXPECT_TRUE(set.enabled);
-  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), 10.0);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::ofSeconds(10));
   EXPECT_EQ(s.window(EstimatorKind::FgoLc), 30.0) << "only the addressed estimator changes";
   const ControlOutcome get = s.control({ControlCommand::GetWindow, EstimatorKind::FgoTc, 0});
   EXPECT_TRUE(get.ok);
@@ -36,8 +38,8 @@ TEST(SessionControl, BatchForAllSetsEveryFactorGraph) {
   const ControlOutcome out = s.control({ControlCommand::SetWindow, std::nullopt, kBatch});
   ASSERT_TRUE(out.ok);
   EXPECT_TRUE(std::isinf(out.window_s));
-  EXPECT_TRUE(std::isinf(s.estimator(EstimatorKind::FgoLc)->window()));
-  EXPECT_TRUE(std::isinf(s.estimator(EstimatorKind::FgoTc)->window()));
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoLc)->window(), Window::batch());
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::batch());
 }
 
 TEST(SessionControl, WindowOfAFilterAndNegativeOrNanWindowsAreRefusedWithTheReason) {
@@ -64,7 +66,7 @@ TEST(SessionControl, DisableDropsTheEstimatorEnableStartsItAfreshWithItsWindow) 
   EXPECT_TRUE(on.enabled);
   ASSERT_NE(s.estimator(EstimatorKind::FgoTc), nullptr);
   EXPECT_FALSE(s.estimator(EstimatorKind::FgoTc)->initialized());
-  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), 7.0);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::ofSeconds(7));
 }
 
 TEST(SessionControl, ResetOfTheVehicleLetsTheStreamStartOverAtAnEarlierTime) {

@@ -5,6 +5,8 @@
 // real-time estimates and in the final state of every epoch.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cstdio>
 #include <map>
 #include <random>
@@ -93,7 +95,7 @@ void expectBitwiseEqual(const PerEstimator& server, const OfflineRun& offline) {
 
 SessionOptions sessionOptions(double window_s) {
   SessionOptions o;
-  o.estimator.smoother.window_s = window_s;
+  o.estimator.smoother.window = Window::ofSeconds(window_s);
   return o;
 }
 
@@ -151,12 +153,12 @@ TEST(SessionMatchesOffline, WindowChangeBetweenEpochsEqualsTheOfflineChangeAtTha
     run.window_changes = std::move(changes);
     return runOffline(records, options.estimator, run).runs[0];
   };
-  const EstimatorRun changed = offlineWithChange({{60, 5.0}});
+  const EstimatorRun changed = offlineWithChange({{60, Window::ofSeconds(5)}});
   expectBitwiseEqual(server.realtime.at(EstimatorKind::FgoTc), changed.realtime);
   expectBitwiseEqual(server.final.at(EstimatorKind::FgoTc), changed.smoothed);
   // The final states tell the epoch of the change apart (the real-time estimates barely do):
   // one epoch later moves them by about 1 m, no change at all by about 12 m.
-  const double late_shift = test::largestPositionShift(changed.smoothed, offlineWithChange({{61, 5.0}}).smoothed);
+  const double late_shift = test::largestPositionShift(changed.smoothed, offlineWithChange({{61, Window::ofSeconds(5)}}).smoothed);
   const double none_shift = test::largestPositionShift(changed.smoothed, offlineWithChange({}).smoothed);
   EXPECT_GT(late_shift, 0.5) << "a change one epoch later moves the final states by only " << late_shift << " m";
   EXPECT_GT(none_shift, 5.0) << "the change moves the final states by only " << none_shift << " m";

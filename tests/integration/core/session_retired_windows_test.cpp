@@ -3,6 +3,8 @@
 // publish it as a FinalState. Filters hold no window and retire nothing.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -33,7 +35,7 @@ void feed(VehicleSession& s, double seconds) {
 
 SessionOptions window(double seconds) {
   SessionOptions o;
-  o.estimator.smoother.window_s = seconds;
+  o.estimator.smoother.window = Window::ofSeconds(seconds);
   return o;
 }
 

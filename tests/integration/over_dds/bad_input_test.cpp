@@ -4,6 +4,8 @@
 // still equals the offline runner bit for bit (no bad sample reached an estimator).
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -36,7 +38,7 @@ class BadInput : public ServerTest {};
 TEST_F(BadInput, EveryCaseGetsItsDiagnosticAndTheServerKeepsEstimating) {
   const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
   EstimatorOptions options;
-  options.smoother.window_s = 30;
+  options.smoother.window = Window::ofSeconds(30);
   const OfflineRun offline = runOffline(records, options, OfflineRunOptions{});
   std::vector<const PseudorangeEpoch*> epochs;
   std::vector<const ImuSample*> imus;

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cstring>
 #include <limits>
 #include <map>
@@ -188,7 +190,7 @@ TEST_F(LateEpoch, DefaultSmootherInsertsOneInsideTheWindowAndRefusesOneOlderThan
   const Delays neither = delayEpochs(records, {}, {60, 80});
   const GpsNanos inside = d.times.at(60), outside = d.times.at(80), after = d.times.at(63);
   EstimatorOptions options;  // the defaults: incremental smoother, Levenberg-Marquardt
-  options.smoother.window_s = 10;
+  options.smoother.window = Window::ofSeconds(10);
   ASSERT_EQ(options.smoother.backend, SmootherBackend::Incremental);
   const OfflineRun in_place = runOffline(d.without, options, OfflineRunOptions{});  // 60 in place, no 80
   const OfflineRun filters = runOffline(neither.without, options, OfflineRunOptions{});

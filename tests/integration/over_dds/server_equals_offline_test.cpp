@@ -6,6 +6,8 @@
 // change at the same epoch (the final states move by metres when the change comes one epoch later).
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cstdio>
 #include <map>
 
@@ -53,7 +55,7 @@ class ServerEqualsOffline : public ServerTest {};
 TEST_F(ServerEqualsOffline, EveryEstimatorAndEpochIsBitForBitTheOfflineRunners) {
   const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
   EstimatorOptions options;
-  options.smoother.window_s = 30;
+  options.smoother.window = Window::ofSeconds(30);
   const OfflineRun offline = runOffline(records, options, OfflineRunOptions{});
 
   startServer({"--window", "30"});
@@ -102,7 +104,7 @@ TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOffli
     }
   }
   EstimatorOptions options;
-  options.smoother.window_s = 30;
+  options.smoother.window = Window::ofSeconds(30);
 
   startServer({"--window", "30"});
   Reader<canyon_v1_Estimate> estimates(participant(), qos());
@@ -128,10 +130,10 @@ TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOffli
 
   OfflineRunOptions tc;
   tc.estimators = {EstimatorKind::EkfTc, EstimatorKind::FgoTc};
-  tc.window_changes = {{pseudorange_before, 10.0}};
+  tc.window_changes = {{pseudorange_before, Window::ofSeconds(10)}};
   OfflineRunOptions lc;
   lc.estimators = {EstimatorKind::EkfLc, EstimatorKind::FgoLc};
-  lc.window_changes = {{fixes_before, 10.0}};
+  lc.window_changes = {{fixes_before, Window::ofSeconds(10)}};
   const OfflineRun offline_tc = runOffline(records, options, tc);
   const OfflineRun offline_lc = runOffline(records, options, lc);
   const std::size_t expected = totalRealtime(offline_tc) + totalRealtime(offline_lc);
@@ -163,7 +165,7 @@ TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOffli
   // The change had an effect the final states show, far beyond rounding: against no change, and
   // against the same change one epoch later (which the real-time estimates hardly tell apart).
   const auto& changed = offline_tc.find(EstimatorKind::FgoTc)->smoothed;
-  tc.window_changes = {{pseudorange_before + 1, 10.0}};
+  tc.window_changes = {{pseudorange_before + 1, Window::ofSeconds(10)}};
   const double late_shift = largestPositionShift(changed, runOffline(records, options, tc).find(EstimatorKind::FgoTc)->smoothed);
   tc.window_changes = {};
   const double none_shift = largestPositionShift(changed, runOffline(records, options, tc).find(EstimatorKind::FgoTc)->smoothed);

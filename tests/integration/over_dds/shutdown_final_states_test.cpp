@@ -4,6 +4,8 @@
 // smoothed estimates (departed states, then the states held at the end of the log).
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include "final_states.h"
 #include "server_fixture.h"
 #include "solver/evaluation/offline_run.h"
@@ -21,7 +23,7 @@ TEST_F(ShutdownFinalStates, EveryEpochGetsExactlyOneFinalStateEqualToTheOfflineS
   Reader<canyon_v1_FinalState> finals(participant(), qos());
   const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
   EstimatorOptions options;
-  options.smoother.window_s = 10;  // the server's
+  options.smoother.window = Window::ofSeconds(10);  // the server's
   const OfflineRun offline = runOffline(records, options, OfflineRunOptions{});
   ASSERT_TRUE(finals.waitForMatch(20s));
   LogStreamer streamer(participant(), qos(), streamOptions("car-shutdown"));

@@ -3,6 +3,8 @@
 // alone.
 #include <gtest/gtest.h>
 
+#include "solver/window.h"
+
 #include <cstring>
 #include <thread>
 
@@ -22,7 +24,7 @@ class Vehicles : public ServerTest {};
 TEST_F(Vehicles, TwoVehiclesStreamedAtOnceEachGetTheOfflineEstimates) {
   const std::vector<LogRecord> records = streamedRecords(simulatedDrive());
   EstimatorOptions options;
-  options.smoother.window_s = 10;
+  options.smoother.window = Window::ofSeconds(10);
   OfflineRunOptions run;
   run.estimators = {EstimatorKind::EkfTc, EstimatorKind::FgoTc};
   const OfflineRun offline = runOffline(records, options, run);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "solver/core/factor.h"
@@ -13,16 +14,31 @@
 
 namespace canyon {
 
+// How an update's iterations ended.
+enum class SmootherTermination {
+  NoStates,        // nothing to optimise (no active state)
+  Converged,       // the step fell below the tolerance / nothing left to relinearise
+  IterationLimit,  // max_iterations done without converging (the estimate is the last step's)
+  NoProgress,      // Levenberg-Marquardt damped to its limit without lowering the cost
+  SolveFailed,     // the linear solve failed; the estimate before it was kept (see error)
+};
+std::string_view terminationName(SmootherTermination t);  // "no states", "converged", ...
+
 struct SmootherSummary {
+  SmootherTermination termination = SmootherTermination::NoStates;
   int iterations = 0;
   double initial_cost = 0;
   double final_cost = 0;
-  bool converged = false;
   int rank_deficiency = 0;      // > 0: the window was not fully determined (priors kept it finite)
   int marginalized = 0;         // states that left the window in this update
   int restored = 0;             // states brought back by a larger window
   int relinearized = 0;         // factors relinearised (incremental smoother)
-  std::string error;            // non-empty when the linear solve failed (the estimate was kept)
+  std::string error;            // non-empty when a linear solve failed (the estimate was kept)
+
+  bool converged() const { return termination == SmootherTermination::Converged; }
+  // One line for logs: how it ended, iterations, cost before and after, what the window did,
+  // and the error if any.
+  std::string briefReport() const;
 };
 
 struct DepartedState {

@@ -193,6 +193,7 @@ SmootherSummary WindowSmoother::update() {
   double lambda = options_.levenberg_marquardt ? options_.initial_lambda : 0.0;
   double current = costAt(states_);
   summary.initial_cost = current;
+  summary.termination = SmootherTermination::IterationLimit;  // unless the loop ends sooner
   for (int it = 0; it < options_.max_iterations; ++it) {
     SparseLeastSquares system(n);
     for (const FactorPtr& f : factors_) {
@@ -208,6 +209,7 @@ SmootherSummary WindowSmoother::update() {
     if (!info.ok) {
       if (options_.levenberg_marquardt && lambda < 1e8) { lambda = std::max(lambda * 10, 1e-6); continue; }
       summary.error = info.error;
+      summary.termination = SmootherTermination::SolveFailed;
       break;
     }
     std::map<StateKey, Slot> candidate = states_;
@@ -217,10 +219,10 @@ SmootherSummary WindowSmoother::update() {
       states_ = std::move(candidate);
       current = next;
       lambda /= 10;
-      if (dx.lpNorm<Eigen::Infinity>() < options_.step_tolerance) { summary.converged = true; break; }
+      if (dx.lpNorm<Eigen::Infinity>() < options_.step_tolerance) { summary.termination = SmootherTermination::Converged; break; }
     } else {
       lambda = std::max(lambda * 10, 1e-6);  // reject the step and damp more
-      if (lambda > 1e8) break;
+      if (lambda > 1e8) { summary.termination = SmootherTermination::NoProgress; break; }
     }
   }
   summary.final_cost = current;

@@ -629,6 +629,7 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
   double lambda = options_.initial_lambda;
   std::vector<StateRecord*>& changed = changed_;
   std::vector<VecX>& before = before_;
+  summary.termination = SmootherTermination::IterationLimit;  // unless the loop ends sooner
   for (int it = 0; it < options_.max_iterations; ++it) {
     const long low = linear_->solve(active_end_, reach_, options_.wildfire_threshold);
     summary.iterations = it + 1;
@@ -640,13 +641,17 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     if (!finite) {
       for (size_t i = 0; i < changed.size(); ++i) changed[i]->value = before[i];
       summary.error = "the linear solve gave a non-finite step; the estimate was kept";
+      summary.termination = SmootherTermination::SolveFailed;
       rebuild_requested_ = true;
       break;
     }
     std::vector<StateRecord*> relin;
     for (StateRecord* s : changed)
       if (maxAbsDifference(s->value, s->lin) > options_.relinearize_threshold) relin.push_back(s);
-    if (!relin.empty() && options_.levenberg_marquardt && !acceptOrDamp(relin, changed, before, lambda, summary)) break;
+    if (!relin.empty() && options_.levenberg_marquardt && !acceptOrDamp(relin, changed, before, lambda, summary)) {
+      summary.termination = SmootherTermination::NoProgress;
+      break;
+    }
 
     // Factors to relinearise (on a relinearised state) or to reweight (robust, weight moved).
     std::set<FactorId> relin_ids;
@@ -671,7 +676,7 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
             replacements.emplace_back(id, linearize(r));
         }
     }
-    if (replacements.empty()) { summary.converged = true; break; }
+    if (replacements.empty()) { summary.termination = SmootherTermination::Converged; break; }
     replaceRows(replacements, summary);
   }
   summary.final_cost = costOf(added_this_update_);

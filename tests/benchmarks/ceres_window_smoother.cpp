@@ -132,7 +132,9 @@ SmootherSummary CeresWindowSmoother::update() {
   summary.iterations = static_cast<int>(s.iterations.size());
   summary.initial_cost = s.initial_cost;
   summary.final_cost = s.final_cost;
-  summary.converged = s.termination_type == ceres::CONVERGENCE;
+  summary.termination = s.termination_type == ceres::CONVERGENCE  ? SmootherTermination::Converged
+                        : s.termination_type == ceres::FAILURE    ? SmootherTermination::SolveFailed
+                                                                  : SmootherTermination::IterationLimit;
   if (s.termination_type == ceres::FAILURE) summary.error = s.message;
   return summary;
 }

@@ -5,23 +5,40 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "solver/core/factor.h"
 #include "solver/time.h"
+#include "solver/window.h"
 
 namespace canyon {
 
+// How an update's iterations ended.
+enum class SmootherTermination {
+  NoStates,        // nothing to optimise (no active state)
+  Converged,       // the step fell below the tolerance / nothing left to relinearise
+  IterationLimit,  // max_iterations done without converging (the estimate is the last step's)
+  NoProgress,      // Levenberg-Marquardt damped to its limit without lowering the cost
+  SolveFailed,     // the linear solve failed; the estimate before it was kept (see error)
+};
+std::string_view terminationName(SmootherTermination t);  // "no states", "converged", ...
+
 struct SmootherSummary {
+  SmootherTermination termination = SmootherTermination::NoStates;
   int iterations = 0;
   double initial_cost = 0;
   double final_cost = 0;
-  bool converged = false;
   int rank_deficiency = 0;      // > 0: the window was not fully determined (priors kept it finite)
   int marginalized = 0;         // states that left the window in this update
   int restored = 0;             // states brought back by a larger window
   int relinearized = 0;         // factors relinearised (incremental smoother)
-  std::string error;            // non-empty when the linear solve failed (the estimate was kept)
+  std::string error;            // non-empty when a linear solve failed (the estimate was kept)
+
+  bool converged() const { return termination == SmootherTermination::Converged; }
+  // One line for logs: how it ended, iterations, cost before and after, what the window did,
+  // and the error if any.
+  std::string briefReport() const;
 };
 
 struct DepartedState {
@@ -32,6 +49,7 @@ struct DepartedState {
 
 class Smoother {
  public:
+  explicit Smoother(Window window) : window_(window) {}
   virtual ~Smoother() = default;
   // States must be added with increasing keys and non-decreasing times.
   virtual void addState(StateKey key, GpsNanos time, const VecX& initial) = 0;
@@ -52,9 +70,10 @@ class Smoother {
   // Applies the window (marginalising or restoring states), then optimises the active states.
   virtual SmootherSummary update() = 0;
 
-  // Window length in seconds (infinity = batch). Takes effect at the next update().
-  virtual void setWindow(double seconds) = 0;
-  virtual double window() const = 0;
+  // The window in force; a new one takes effect at the next update(). Every smoother has one,
+  // kept here (the one copy: SmootherOptions::window is only where it starts).
+  void setWindow(Window window) { window_ = window; }
+  Window window() const { return window_; }
 
   virtual bool isActive(StateKey key) const = 0;
   virtual const VecX& value(StateKey key) const = 0;
@@ -67,6 +86,9 @@ class Smoother {
   virtual MatX marginalCovariance(StateKey key) const = 0;
   // States that left the window since the last call, oldest first.
   virtual std::vector<DepartedState> takeDeparted() = 0;
+
+ private:
+  Window window_;
 };
 
 }  // namespace canyon

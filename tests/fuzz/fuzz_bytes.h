@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <algorithm>
 #include <cstring>
-#include <string>
 
 namespace canyon::fuzz {
 
@@ -42,11 +41,6 @@ class FuzzBytes {
     out[n] = '\0';
   }
 
-  std::string rest() {  // what is left of the input, as text
-    std::string s(reinterpret_cast<const char*>(data_ + pos_), pos_ < size_ ? size_ - pos_ : 0);
-    pos_ = size_;
-    return s;
-  }
   std::size_t remaining() const { return pos_ < size_ ? size_ - pos_ : 0; }
   const std::uint8_t* here() const { return data_ + std::min(pos_, size_); }
   void skip(std::size_t n) { pos_ += std::min(n, remaining()); }

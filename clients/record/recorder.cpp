@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <iostream>
-#include <limits>
 
 #include "clients/record/wire_rows.h"
 #include "idl/bounded_string.h"
@@ -157,11 +156,9 @@ void Recorder::handle(const canyon_v1_Status& s) {
   // A recorder started after a vehicle's last estimate (restarted between streams) still labels
   // the final states the server publishes at its stop with the window in force: the Status
   // (TRANSIENT_LOCAL) tells it. An estimate seen is newer information and is kept.
-  const std::string vehicle(boundedView(s.vehicle_id));
-  for (std::uint32_t j = 0; j < s.estimators._length; ++j) {
-    const canyon_v1_EstimatorStatus& e = s.estimators._buffer[j];
-    window_in_force_.try_emplace({vehicle, e.estimator}, e.batch ? std::numeric_limits<double>::infinity() : e.window_s);
-  }
+  // statusRows gives one row per estimator, in the sample's order, with the window as rows carry it.
+  for (std::size_t j = 0; j < rows.size(); ++j)
+    window_in_force_.try_emplace({rows[j].vehicle_id, s.estimators._buffer[j].estimator}, rows[j].window_s);
 }
 
 std::size_t Recorder::poll(std::chrono::milliseconds wait) {

@@ -32,7 +32,10 @@ std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::t
                                toSeconds(t), toSeconds(*processed_until_))};
   }
   imu_.emplace(t, imu);
-  if (!newest_imu_ || t > *newest_imu_) newest_imu_ = t;
+  if (!newest_imu_ || t > *newest_imu_) {
+    if (newest_imu_) imu_interval_ = t - *newest_imu_;
+    newest_imu_ = t;
+  }
   last_imu_arrival_ = now;
   return std::nullopt;
 }
@@ -61,8 +64,18 @@ bool TimeAligner::ready(const Pending& p, WallClock::time_point now, bool holds_
   if (!holds_may_expire) return false;
   const auto hold = toDuration(options_.imu_hold_s);
   if (now - p.arrival >= hold) return true;                     // waited long enough
+  // While the IMU keeps up, a quiet IMU topic is a pause of the whole stream (its IMU is written
+  // before it but may be taken after it): wait for it, up to the epoch's own hold.
+  if (imuKeepsUp()) return false;
   const WallClock::time_point last_imu = last_imu_arrival_ ? *last_imu_arrival_ : *first_seen_;
   return now - last_imu >= hold;                                // no IMU (any more)
+}
+
+bool TimeAligner::imuKeepsUp() const {
+  if (!newest_imu_) return false;
+  if (!newest_released_epoch_) return true;
+  const GpsNanos tolerance = std::max(fromSeconds(options_.reorder_window_s), imu_interval_);
+  return *newest_imu_ + tolerance >= *newest_released_epoch_;
 }
 
 void TimeAligner::releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out) {
@@ -84,6 +97,7 @@ void TimeAligner::release(WallClock::time_point now, bool holds_may_expire, bool
     const GpsNanos t = it->first;
     releaseImuUpTo(t, out);
     if (!processed_until_ || t > *processed_until_) processed_until_ = t;
+    if (!newest_released_epoch_ || t > *newest_released_epoch_) newest_released_epoch_ = t;
     rememberReleased(it->second.epoch.source(), t);
     out.emplace_back(std::move(it->second.epoch));
     pending_.erase(it);
@@ -105,8 +119,10 @@ void TimeAligner::release(WallClock::time_point now, bool holds_may_expire, bool
 std::optional<WallClock::time_point> TimeAligner::nextHoldExpiry() const {
   if (pending_.empty()) return std::nullopt;
   const auto hold = toDuration(options_.imu_hold_s);
+  const WallClock::time_point arrival = pending_.begin()->second.arrival;
+  if (imuKeepsUp()) return arrival + hold;
   const WallClock::time_point last_imu = last_imu_arrival_ ? *last_imu_arrival_ : *first_seen_;
-  return std::min(pending_.begin()->second.arrival, last_imu) + hold;
+  return std::min(arrival, last_imu) + hold;
 }
 
 void TimeAligner::rememberReleased(GnssSource source, GpsNanos t) {
@@ -123,6 +139,8 @@ void TimeAligner::reset() {
   processed_until_.reset();
   last_released_imu_.reset();
   newest_imu_.reset();
+  imu_interval_ = 0;
+  newest_released_epoch_.reset();
   first_seen_.reset();
   last_imu_arrival_.reset();
   pending_.clear();

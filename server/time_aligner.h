@@ -8,9 +8,12 @@
 //    is refused as out of order; one with the time of a sample already held, as a duplicate.
 //  - A GNSS epoch at t leaves when the vehicle's IMU has passed t (a sample newer than
 //    t + reorder_window_s arrived: with the default 0.02 s, two samples at 100 Hz),
-//    when the vehicle sends no IMU (none for imu_hold_s of wall time), or when it has waited
-//    imu_hold_s itself; the IMU at or before t leaves just before it. An epoch older than the
-//    IMU already processed leaves at once: the estimators treat it as late.
+//    when it has waited imu_hold_s itself, or when the vehicle sends no IMU: none for imu_hold_s
+//    of wall time and the IMU fell behind the epochs (its newest sample more than one IMU interval
+//    or the reorder window older than the newest released epoch). An IMU that kept up and went
+//    quiet is a pause of the whole stream, whose IMU may be taken just after the next epoch, so
+//    that epoch waits its own hold. The IMU at or before t leaves just before it. An epoch older
+//    than the IMU already processed leaves at once: the estimators treat it as late.
 //  - The same (source, time) twice is refused as a duplicate.
 // Wall time is passed in, so behaviour is deterministic under test.
 #include <chrono>
@@ -63,6 +66,7 @@ class TimeAligner {
     WallClock::time_point arrival;
   };
   bool ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const;
+  bool imuKeepsUp() const;  // the IMU reached the newest released epoch: it is coming, not gone
   void releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out);
   void rememberReleased(GnssSource source, GpsNanos t);
   bool recentlyReleased(GnssSource source, GpsNanos t) const;
@@ -72,6 +76,8 @@ class TimeAligner {
   std::optional<GpsNanos> processed_until_;       // IMU at or before this is done with
   std::optional<GpsNanos> last_released_imu_;
   std::optional<GpsNanos> newest_imu_;             // newest IMU time received
+  GpsNanos imu_interval_ = 0;                      // between the two newest IMU times received
+  std::optional<GpsNanos> newest_released_epoch_;
   std::optional<WallClock::time_point> first_seen_;
   std::optional<WallClock::time_point> last_imu_arrival_;
   std::multimap<GpsNanos, Pending> pending_;       // GNSS epochs by time (arrival order at ties)

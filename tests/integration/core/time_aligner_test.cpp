@@ -3,6 +3,8 @@
 // right code; holds expire only when allowed. Wall time is simulated.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "server/time_aligner.h"
 
 namespace canyon {
@@ -154,6 +156,59 @@ TEST(TimeAligner, VehicleWithoutImuWaitsOnlyForItsFirstHold) {
   ASSERT_FALSE(a.addEpoch(fixAt(2000 * kMs), t0 + 1000ms));
   a.release(t0 + 1000ms, true, false, out);
   EXPECT_EQ(a.pendingEpochs(), 0u) << "no IMU for longer than the hold: nothing to wait for";
+}
+
+// The streamer paused (waiting for acknowledgements) after epoch 63, longer than the hold; when
+// it resumes, epoch 64 can be taken before the IMU written ahead of it. The IMU kept up with the
+// epochs until the pause, so epoch 64 waits for it instead of leaving as if the IMU had stopped
+// (which would refuse that IMU as older than what was processed).
+TEST(TimeAligner, PauseOfTheWholeStreamDoesNotReleaseTheNextEpochBeforeItsImu) {
+  TimeAligner a(options());
+  const auto t0 = WallClock::now();
+  std::vector<AlignedSample> out;
+  for (GpsNanos t = 62000; t <= 63000; t += 10) ASSERT_FALSE(a.addImu(imuAt(t * kMs), t0));
+  ASSERT_FALSE(a.addEpoch(pseudorangesAt(62000 * kMs), t0));
+  ASSERT_FALSE(a.addEpoch(pseudorangesAt(63000 * kMs), t0));
+  a.release(t0, true, false, out);
+  EXPECT_EQ(a.pendingEpochs(), 1u) << "epoch 63 waits for IMU after it";
+  a.release(t0 + 600ms, true, false, out);
+  ASSERT_EQ(a.pendingEpochs(), 0u) << "epoch 63 waited out its own hold";
+  out.clear();
+  const auto resumed = t0 + 1100ms;
+  ASSERT_FALSE(a.addEpoch(pseudorangesAt(64000 * kMs), resumed));
+  a.release(resumed, true, false, out);
+  EXPECT_EQ(a.pendingEpochs(), 1u) << "the IMU is quiet only because the whole stream paused";
+  ASSERT_TRUE(a.nextHoldExpiry());
+  EXPECT_EQ(*a.nextHoldExpiry(), resumed + 500ms);
+  for (GpsNanos t = 63010; t <= 64010; t += 10)
+    ASSERT_FALSE(a.addImu(imuAt(t * kMs), resumed + 1ms)) << "IMU at " << t << " ms is sorted in";
+  a.release(resumed + 1ms, true, false, out);
+  EXPECT_EQ(a.pendingEpochs(), 0u);
+  const std::vector<GpsNanos> got = order(out);
+  ASSERT_GE(got.size(), 2u);
+  EXPECT_EQ(got.front(), 63010 * kMs);
+  EXPECT_NE(std::find(got.begin(), got.end(), -64000 * kMs), got.end());
+  EXPECT_EQ(*(std::find(got.begin(), got.end(), -64000 * kMs) - 1), 64000 * kMs) << "after its IMU";
+}
+
+// An IMU that stops mid-drive costs the first epoch after it one hold; the epochs after that do
+// not wait for it.
+TEST(TimeAligner, ImuThatStopsCostsOneHoldThenEpochsLeaveAtOnce) {
+  TimeAligner a(options());
+  const auto t0 = WallClock::now();
+  std::vector<AlignedSample> out;
+  for (GpsNanos t = 0; t <= 1010; t += 10) ASSERT_FALSE(a.addImu(imuAt(t * kMs), t0));
+  ASSERT_FALSE(a.addEpoch(fixAt(1000 * kMs), t0));
+  a.release(t0, true, false, out);
+  ASSERT_EQ(a.pendingEpochs(), 0u);
+  ASSERT_FALSE(a.addEpoch(fixAt(2000 * kMs), t0 + 1000ms));
+  a.release(t0 + 1100ms, true, false, out);
+  EXPECT_EQ(a.pendingEpochs(), 1u) << "the IMU had kept up: it may still come";
+  a.release(t0 + 1500ms, true, false, out);
+  EXPECT_EQ(a.pendingEpochs(), 0u);
+  ASSERT_FALSE(a.addEpoch(fixAt(3000 * kMs), t0 + 2000ms));
+  a.release(t0 + 2000ms, true, false, out);
+  EXPECT_EQ(a.pendingEpochs(), 0u) << "the IMU fell behind the epochs and is silent: nothing to wait for";
 }
 
 TEST(TimeAligner, EpochOlderThanTheProcessedImuLeavesAtOnce) {

@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(canyon VERSION 0.1.0 LANGUAGES C CXX)
+# The wire contract's version: the IDL module canyon::v1 (docs/library.md says what breaks it).
+set(CANYON_IDL_VERSION 1)
 
 # canyon: GNSS/INS estimation server (EKF and factor-graph smoothing) over Cyclone DDS.
 set(CMAKE_CXX_STANDARD 17)
@@ -31,23 +33,7 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# GeographicLib and SuiteSparse 5.12 ship no usable CMake config on Debian 12: find them by hand.
-find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/Geocentric.hpp REQUIRED)
-find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
-add_library(canyon::geographiclib UNKNOWN IMPORTED)
-set_target_properties(canyon::geographiclib PROPERTIES
-  IMPORTED_LOCATION "${GEOGRAPHICLIB_LIBRARY}"
-  INTERFACE_INCLUDE_DIRECTORIES "${GEOGRAPHICLIB_INCLUDE_DIR}")
-
-find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(lib cholmod spqr suitesparseconfig)
-  string(TOUPPER ${lib} LIBU)
-  find_library(SUITESPARSE_${LIBU}_LIBRARY NAMES ${lib} REQUIRED)
-  add_library(canyon::${lib} UNKNOWN IMPORTED)
-  set_target_properties(canyon::${lib} PROPERTIES
-    IMPORTED_LOCATION "${SUITESPARSE_${LIBU}_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${SUITESPARSE_INCLUDE_DIR}")
-endforeach()
+include(solver/package/canyon_third_party.cmake)
 
 set(CANYON_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(solver)

@@ -30,6 +30,7 @@ add_executable(canyon-bench-smoother bench_smoother_main.cpp)
 target_link_libraries(canyon-bench-smoother PRIVATE canyon_bench_support CLI11::CLI11)
 
 if(CANYON_BUILD_TESTS)
+  # A hang guard, not a figure: on a loaded 2-core machine the quick run took over 120 s.
   add_test(NAME canyon_bench_smoother_quick COMMAND canyon-bench-smoother --quick)
-  set_tests_properties(canyon_bench_smoother_quick PROPERTIES TIMEOUT 120 LABELS benchmark)
+  set_tests_properties(canyon_bench_smoother_quick PROPERTIES TIMEOUT 400 LABELS benchmark)
 endif()

@@ -262,6 +262,15 @@ TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt)
 // that reaches it, also two published back to back between two of its takes.
 TEST_F(RecordTest, StatusSnapshotsPublishedBackToBackAreAllRecorded) {
   auto recorder = startRecorder({}, "record");
+  // The writer may see the recorder's reader before that reader sees the writer; until both have,
+  // a KEEP_LAST 1 writer delivers only its newest snapshot. One snapshot on disk says both have.
+  server_->publishStatus(kT0 - kSecond);
+  auto warmedUp = [&] {
+    const std::optional<Recording> now = recordingOnDisk();
+    return now && !now->status.empty();
+  };
+  for (int i = 0; i < 100 && !warmedUp(); ++i) std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(warmedUp()) << "the first snapshot never reached the recording: " << recorder->err();
   constexpr int kSnapshots = 5;
   for (int k = 0; k < kSnapshots; ++k) server_->publishStatus(kT0 + k * kSecond);
   ASSERT_TRUE(server_->waitForAcks(10s));
@@ -271,7 +280,7 @@ TEST_F(RecordTest, StatusSnapshotsPublishedBackToBackAreAllRecorded) {
   std::vector<GpsNanos> fgo_tc_times;
   for (const auto& s : rec.status)
     if (s.estimator == EstimatorKind::FgoTc) fgo_tc_times.push_back(s.time);
-  std::vector<GpsNanos> expected;
+  std::vector<GpsNanos> expected{kT0 - kSecond};
   for (int k = 0; k < kSnapshots; ++k) expected.push_back(kT0 + k * kSecond);
   EXPECT_EQ(fgo_tc_times, expected);
 }

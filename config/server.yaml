@@ -31,3 +31,8 @@ alignment:
                             # an epoch at t waits for IMU newer than t + this (latency at real-time rates)
   max_pending_epochs: 1000  # GNSS epochs waiting per vehicle; beyond, the oldest goes without waiting
   max_buffered_imu: 100000  # IMU samples held per vehicle; beyond, the oldest go to the estimators
+journal:                    # what a restarted server rebuilds its vehicles from (docs/reliability.md)
+  path: ""                  # SQLite file (relative: to this file's directory); "" = no journal
+  sync: normal              # normal: survives a killed server; full: an fsync per commit, survives a power cut
+  retention_s: 86400        # data time kept per vehicle behind its newest epoch (control orders are kept)
+  compact_batch: 2000       # expired rows deleted per commit at most, so compaction never pauses estimation

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
       "Precedence: built-in defaults < --config file < --estimator-config < flags. "
       "Exit codes: 0 clean stop, 1 runtime (DDS) failure, 2 bad command line or configuration."};
   std::string config_path, estimator_config, estimators_text, window_text, log_level = "info", server_id, partition;
+  std::string journal_path, journal_sync;
   std::vector<std::string> overrides;
   int domain = -1;
   double retention = -1, imu_hold = -1, reorder = -1, status_period = -1, shutdown_timeout = -1;
@@ -82,6 +83,12 @@ int main(int argc, char** argv) {
   app.add_option("--status-period", status_period, "seconds between Status samples per vehicle (default 1)");
   app.add_option("--shutdown-timeout", shutdown_timeout,
                  "seconds allowed for draining and waiting for acknowledgements at shutdown (default 5)");
+  app.add_option("--journal", journal_path,
+                 "journal every input the estimators use to this SQLite file and rebuild the vehicles it holds at "
+                 "start, so a killed server continues where it was (sets journal.path; docs/reliability.md)");
+  app.add_option("--journal-sync", journal_sync, "normal (survives a killed process) or full (an fsync per commit: "
+                                                 "survives a power cut too); default normal")
+      ->check(CLI::IsMember({"normal", "full"}));
   app.add_option("--log-level", log_level, "trace, debug, info, warn or error (default info)");
   app.add_flag("--print-config", print_config, "print the effective configuration and exit");
   try {
@@ -130,6 +137,8 @@ int main(int argc, char** argv) {
     if (reorder >= 0) options.alignment.reorder_window_s = reorder;
     if (status_period >= 0) options.status_period_s = status_period;
     if (shutdown_timeout >= 0) options.shutdown_timeout_s = shutdown_timeout;
+    if (!journal_path.empty()) options.journal.path = journal_path;
+    if (!journal_sync.empty()) options.journal.sync = journal_sync == "full" ? JournalSync::Full : JournalSync::Normal;
     options.validate();
   } catch (const std::exception& e) {
     std::cerr << "canyon-server: " << e.what() << "\n";

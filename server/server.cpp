@@ -80,6 +80,10 @@ Server::Server(ServerOptions options)
       reply_writer_(participant_, controlWriterQos(options_)),
       waitset_(participant_.handle()) {
   options_.validate();
+  if (!options_.journal.path.empty()) {
+    journal_ = std::make_unique<Journal>(options_.journal);
+    rebuildFromJournal();
+  }
   for (dds_entity_t reader : {imu_reader_.handle(), epoch_reader_.handle(), fix_reader_.handle(),
                               control_reader_.handle()}) {
     conditions_.emplace_back(checkDds(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));
@@ -129,14 +133,62 @@ Server::Vehicle* Server::vehicleFor(const std::string& id, const char* topic, co
                          options_.max_vehicles));
     return nullptr;
   }
+  Vehicle& v = openSession(id);
+  if (journal_) v.session.journalTo(journal_.get());
+  spdlog::info("vehicle '{}': new session ({} of at most {})", id, vehicles_.size(), options_.max_vehicles);
+  return &v;
+}
+
+Server::Vehicle& Server::openSession(const std::string& id) {
   SessionOptions so;
   so.estimators = options_.estimators;
   so.estimator = options_.estimator;
   so.alignment = options_.alignment;
   so.latency_samples = options_.latency_samples;
   auto [it, inserted] = vehicles_.emplace(id, std::make_unique<Vehicle>(id, std::move(so)));
-  spdlog::info("vehicle '{}': new session ({} of at most {})", id, vehicles_.size(), options_.max_vehicles);
-  return it->second.get();
+  return *it->second;
+}
+
+void Server::rebuildFromJournal() {
+  for (const std::string& id : journal_->vehicles()) {
+    if (vehicles_.size() >= options_.max_vehicles) {
+      spdlog::error("journal {}: vehicle '{}' not rebuilt: this server serves at most {} vehicles (max_vehicles)",
+                    options_.journal.path, id, options_.max_vehicles);
+      continue;
+    }
+    const JournalContents contents = journal_->read(id);
+    Vehicle& v = openSession(id);
+    for (const std::string& issue : contents.issues) {
+      spdlog::error("journal {}: vehicle '{}': {}", options_.journal.path, id, issue);
+      diagnose(&v, "journal", WireHeader{id, 0, 0}, canyon_v1_DIAGNOSTIC_INVALID_VALUE, issue);
+    }
+    std::size_t published_through = 0;  // entries before this index had their outputs published
+    for (std::size_t i = 0; i < contents.entries.size(); ++i)
+      if (std::holds_alternative<PublishedMark>(contents.entries[i])) published_through = i + 1;
+    std::size_t republished = 0;
+    for (std::size_t i = 0; i < contents.entries.size(); ++i) {
+      const SessionStep step = v.session.replay(contents.entries[i]);
+      std::vector<RetiredWindow> retired = v.session.takeRetired();
+      if (i < published_through) continue;
+      ++republished;
+      publish(v, step);
+      publishRetired(v, retired);
+    }
+    v.session.journalTo(journal_.get());
+    spdlog::info("vehicle '{}': rebuilt from {} journal entries (newest epoch {:.3f} s), {} of them not published "
+                 "before the restart and published now",
+                 id, contents.entries.size(), toSeconds(v.session.newestEpochTime()), republished);
+  }
+}
+
+void Server::commitJournal() {
+  if (journal_) journal_->commit();
+}
+
+void Server::markPublished(const Vehicle& v) {
+  if (!journal_) return;
+  journal_->markPublished(v.session.id());
+  journal_->commit();
 }
 
 void Server::diagnose(Vehicle* v, const char* topic, const WireHeader& header, std::int32_t code,
@@ -213,7 +265,11 @@ bool Server::takeFixes(Clock::time_point now) {
 void Server::stepVehicles(Clock::time_point now, bool holds_may_expire, bool flush) {
   for (auto& [id, v] : vehicles_) {
     const SessionStep step = v->session.step(now, holds_may_expire, flush);
-    if (!step.epochs.empty() || !step.imu_rejections.empty()) publish(*v, step);
+    commitJournal();
+    if (!step.epochs.empty() || !step.imu_rejections.empty()) {
+      publish(*v, step);
+      markPublished(*v);
+    }
   }
 }
 
@@ -273,8 +329,12 @@ void Server::takeControl() {
     std::vector<std::string> served;
     for (const auto& [id, vehicle] : vehicles_) served.push_back(id);
     const ControlResponse answer = control_desk_.answer(request, v ? &v->session : nullptr, served);
+    commitJournal();
     if (!answer.repeated) ++totals_.control_requests;
-    if (v) publishRetired(*v, v->session.takeRetired());
+    if (v) {
+      publishRetired(*v, v->session.takeRetired());
+      markPublished(*v);
+    }
     if (answer.refusal)
       diagnose(v, topics::kControlRequest, WireHeader{request.vehicle_id, request.time, request.seq},
                wire::diagnosticCode(answer.refusal->code), answer.refusal->reason);
@@ -360,6 +420,8 @@ void Server::shutdown() {
     const std::vector<RetiredWindow> retired = v->session.finish();
     for (const RetiredWindow& w : retired) final_states += w.states.size();
     publishRetired(*v, retired);
+    // A drive that ended cleanly has nothing to rebuild: its windows' states are final now.
+    if (journal_) journal_->forget(id);
   }
   // Nothing in flight may be lost: wait for every reader to acknowledge (bounded).
   const auto remaining = [&] {

@@ -71,6 +71,13 @@ class Server {
   void shutdown();
 
   Vehicle* vehicleFor(const std::string& id, const char* topic, const WireHeader& header);
+  Vehicle& openSession(const std::string& id);
+  // Rebuilds every vehicle the journal holds (see server/journal.h), republishing what was
+  // journaled after the last published mark.
+  void rebuildFromJournal();
+  // The journal's open transaction ends before the outputs that reveal it are published.
+  void commitJournal();
+  void markPublished(const Vehicle& v);
   void publish(Vehicle& v, const SessionStep& step);
   // A FinalState for every state of windows that stopped (disable, reset, shutdown).
   void publishRetired(Vehicle& v, const std::vector<RetiredWindow>& retired);
@@ -109,6 +116,7 @@ class Server {
   std::uint64_t unattached_diagnostic_seq_ = 0;  // diagnostics about ids without a session
   std::uint64_t unattached_reply_seq_ = 0;
   std::uint64_t unattached_status_seq_ = 0;  // statuses while no vehicle is served
+  std::unique_ptr<Journal> journal_;  // null: no journal
   ControlDesk control_desk_;  // decodes, executes (through the sessions) and remembers control requests
   ServerTotals totals_;
 };

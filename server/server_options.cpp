@@ -190,6 +190,22 @@ ServerOptions parseServerOptions(const std::string& yaml_text, const std::string
   align.count("max_pending_epochs", o.alignment.max_pending_epochs, 1);
   align.count("max_buffered_imu", o.alignment.max_buffered_imu, 1);
   align.finish();
+  MapReader journal(top.get("journal"), "journal.", source);
+  journal.read("path", o.journal.path, "a file name");
+  if (!o.journal.path.empty()) {
+    std::filesystem::path p(o.journal.path);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    o.journal.path = p.lexically_normal().string();
+  }
+  std::string sync;
+  if (journal.read("sync", sync, "normal or full")) {
+    if (sync == "normal") o.journal.sync = JournalSync::Normal;
+    else if (sync == "full") o.journal.sync = JournalSync::Full;
+    else journal.fail("sync", "must be normal or full");
+  }
+  journal.positive("retention_s", o.journal.retention_s);
+  journal.count("compact_batch", o.journal.compact_batch, 1);
+  journal.finish();
   top.finish();
   return o;
 }
@@ -212,6 +228,8 @@ void ServerOptions::validate() const {
   if (latency_samples < 1) fail("latency_samples must be at least 1");
   if (!(shutdown_timeout_s > 0)) fail("shutdown_timeout_s must be positive");
   if (!(idle_wait_s > 0)) fail("idle_wait_s must be positive");
+  if (!(journal.retention_s > 0)) fail("journal.retention_s must be positive");
+  if (journal.compact_batch < 1) fail("journal.compact_batch must be at least 1");
 }
 
 }  // namespace canyon
@@ -246,7 +264,12 @@ std::string describeServerOptions(const ServerOptions& o) {
     << "  imu_hold_s: " << o.alignment.imu_hold_s << "\n"
     << "  reorder_window_s: " << o.alignment.reorder_window_s << "\n"
     << "  max_pending_epochs: " << o.alignment.max_pending_epochs << "\n"
-    << "  max_buffered_imu: " << o.alignment.max_buffered_imu << "\n";
+    << "  max_buffered_imu: " << o.alignment.max_buffered_imu << "\n"
+    << "journal:\n"
+    << "  path: \"" << o.journal.path << "\"\n"
+    << "  sync: " << (o.journal.sync == JournalSync::Full ? "full" : "normal") << "\n"
+    << "  retention_s: " << o.journal.retention_s << "\n"
+    << "  compact_batch: " << o.journal.compact_batch << "\n";
   return s.str();
 }
 
@@ -256,7 +279,8 @@ std::string describeServerOptionsInline(const ServerOptions& o) {
     << ", retention " << o.estimator.retention_s << " s, "
     << (o.estimator_config.empty() ? std::string("built-in estimator defaults") : "estimator config " + o.estimator_config)
     << ", max " << o.max_vehicles << " vehicles, IMU hold " << o.alignment.imu_hold_s << " s, reorder window "
-    << o.alignment.reorder_window_s << " s";
+    << o.alignment.reorder_window_s << " s, "
+    << (o.journal.path.empty() ? std::string("no journal") : "journal " + o.journal.path);
   return s.str();
 }
 

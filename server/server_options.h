@@ -28,6 +28,16 @@ struct AlignmentOptions {
   std::size_t max_buffered_imu = 100000;
 };
 
+// The input journal (server/journal.h): what a restarted server rebuilds its vehicles from.
+enum class JournalSync { Normal, Full };
+
+struct JournalOptions {
+  std::string path;                  // the SQLite file; "" = no journal
+  JournalSync sync = JournalSync::Normal;  // full: an fsync per commit
+  double retention_s = 86400.0;      // data time kept per vehicle behind its newest epoch
+  std::size_t compact_batch = 2000;  // expired rows deleted per commit at most
+};
+
 struct ServerOptions {
   int domain = 0;                       // DDS domain id
   std::string partition;                // DDS partition ("" = the default partition)
@@ -37,6 +47,7 @@ struct ServerOptions {
   EstimatorOptions estimator;           // what estimator_config (and overrides) gave
   std::size_t max_vehicles = 16;        // vehicles with an estimator set; more get a diagnostic
   AlignmentOptions alignment;
+  JournalOptions journal;
   double status_period_s = 1.0;         // Status per vehicle this often
   std::size_t latency_samples = 1000;   // recent updates per estimator behind the p50/p99
   double shutdown_timeout_s = 5.0;      // bound on draining and waiting for acks at SIGINT/SIGTERM

@@ -134,6 +134,24 @@ bool TimeAligner::recentlyReleased(GnssSource source, GpsNanos t) const {
   return std::find(recent_.begin(), recent_.end(), std::make_pair(source, t)) != recent_.end();
 }
 
+void TimeAligner::noteReplayed(const AlignedSample& sample) {
+  if (const auto* imu = std::get_if<SequencedImu>(&sample)) {
+    const GpsNanos t = imu->sample.time;
+    last_released_imu_ = t;
+    if (!processed_until_ || t > *processed_until_) processed_until_ = t;
+    if (!newest_imu_ || t > *newest_imu_) {
+      if (newest_imu_) imu_interval_ = t - *newest_imu_;
+      newest_imu_ = t;
+    }
+    return;
+  }
+  const GnssEpoch& epoch = std::get<GnssEpoch>(sample);
+  const GpsNanos t = epoch.time();
+  if (!processed_until_ || t > *processed_until_) processed_until_ = t;
+  if (!newest_released_epoch_ || t > *newest_released_epoch_) newest_released_epoch_ = t;
+  rememberReleased(epoch.source(), t);
+}
+
 void TimeAligner::reset() {
   imu_.clear();
   processed_until_.reset();

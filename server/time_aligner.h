@@ -59,6 +59,9 @@ class TimeAligner {
   std::size_t bufferedImu() const { return imu_.size(); }
   // Forgets everything (buffers, clocks, what was released): a reset vehicle starts over.
   void reset();
+  // A sample released before a restart (rebuilt from the journal): counts as released, so that
+  // what comes after it is sorted, refused as late or as a duplicate as it would have been.
+  void noteReplayed(const AlignedSample& sample);
 
  private:
   struct Pending {

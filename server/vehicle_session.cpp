@@ -65,11 +65,26 @@ SessionStep VehicleSession::step(WallClock::time_point now, bool holds_may_expir
   aligner_.release(now, holds_may_expire, flush, released);
   SessionStep step;
   for (const AlignedSample& item : released) {
+    if (journal_) journal_->append(id_, item);
     if (const auto* imu = std::get_if<SequencedImu>(&item)) {
       feedImu(*imu, step);
     } else {
       feedEpoch(std::get<GnssEpoch>(item), step);
     }
+  }
+  return step;
+}
+
+SessionStep VehicleSession::replay(const JournalEntry& entry) {
+  SessionStep step;
+  if (const auto* imu = std::get_if<SequencedImu>(&entry)) {
+    aligner_.noteReplayed(*imu);
+    feedImu(*imu, step);
+  } else if (const auto* epoch = std::get_if<GnssEpoch>(&entry)) {
+    aligner_.noteReplayed(*epoch);
+    feedEpoch(*epoch, step);
+  } else if (const auto* order = std::get_if<ControlOrder>(&entry)) {
+    control(*order);
   }
   return step;
 }
@@ -148,6 +163,8 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
   } else {
     targets.assign(std::begin(kAllEstimators), std::end(kAllEstimators));
   }
+  const bool changes_state = order.command != ControlCommand::GetWindow && order.command != ControlCommand::GetProgress;
+  if (journal_ && changes_state) journal_->append(id_, order);
   switch (order.command) {
     case ControlCommand::GetWindow:
     case ControlCommand::GetProgress:

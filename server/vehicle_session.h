@@ -14,6 +14,7 @@
 
 #include "server/control_order.h"
 #include "server/gnss_epoch.h"
+#include "server/journal.h"
 #include "server/latency_window.h"
 #include "server/server_options.h"
 #include "server/time_aligner.h"
@@ -87,6 +88,14 @@ class VehicleSession {
   // Feeds the estimators what the aligner releases (see TimeAligner::release).
   SessionStep step(WallClock::time_point now, bool holds_may_expire, bool flush);
 
+  // From now on every sample released to the estimators and every state-changing control order
+  // is appended to `journal` before it is used (nullptr: no journal). The caller commits.
+  void journalTo(Journal* journal) { journal_ = journal; }
+  // Rebuilding after a restart: one journaled entry, applied as it was the first time (a sample
+  // straight to the estimators, an order through control()), so that after the last entry the
+  // session is the one that was journaled. A PublishedMark changes nothing.
+  SessionStep replay(const JournalEntry& entry);
+
   // A disable or reset of a factor graph retires its window (see takeRetired).
   ControlOutcome control(const ControlOrder& order);
   // The windows retired by control orders since the last call.
@@ -127,6 +136,7 @@ class VehicleSession {
   GpsNanos newest_epoch_time_ = 0;
   std::uint8_t systems_seen_ = 0;
   std::vector<RetiredWindow> retired_;
+  Journal* journal_ = nullptr;
 };
 
 }  // namespace canyon

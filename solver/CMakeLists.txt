@@ -1,4 +1,4 @@
-# The solver: plain C++17, no DDS, no I/O threads. Four libraries, one per layer (docs/architecture.md);
+# The solver: plain C++17, no DDS, no I/O threads. Five libraries, one per layer (docs/architecture.md);
 # sources are globbed per folder so that adding a model is adding a file.
 #   canyon_gnss        (canyon::gnss)        time, measurements, geodesy, refusals and the GNSS models
 #                                            (solver/*.cpp, solver/gnss/): systems, signals, broadcast
@@ -9,6 +9,7 @@
 #                                            the estimators (solver/estimation/)
 #   canyon_log         (canyon::log)         the canonical log format: reading, writing, checks
 #   canyon_evaluation  (canyon::evaluation)  recordings, the offline runner, statistics, CSV tables
+#   canyon_storage     (canyon::storage)     SQLite databases and statements, owned (solver/storage/)
 include(GNUInstallDirs)
 
 function(canyon_solver_library name alias)
@@ -40,6 +41,10 @@ target_link_libraries(canyon_log PUBLIC canyon_gnss fmt::fmt)
 
 canyon_solver_library(canyon_evaluation canyon::evaluation evaluation/*.cpp)
 target_link_libraries(canyon_evaluation PUBLIC canyon_solver canyon_log fmt::fmt)
+
+# SQLite, owned: the server's journal and canyon-record's database (not part of the installed package).
+canyon_solver_library(canyon_storage canyon::storage storage/*.cpp)
+target_link_libraries(canyon_storage PUBLIC SQLite::SQLite3 PRIVATE fmt::fmt)
 
 # The installed package (docs/library.md): the four libraries, their headers under
 # include/canyon/solver/, a CMake package config (find_package(canyon)) and a pkg-config file.

@@ -31,27 +31,6 @@ CREATE UNIQUE INDEX IF NOT EXISTS status_identity ON status
   (vehicle_id, estimator, time_ns, received_imu, received_gnss, received_fix, rejected);
 )sql";
 
-// Binds parameters left to right.
-class Binder {
- public:
-  explicit Binder(sqlite3_stmt* s) : s_(s) { sqlite3_reset(s_); sqlite3_clear_bindings(s_); }
-  Binder& text(std::string_view v) {
-    sqlite3_bind_text(s_, ++i_, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-    return *this;
-  }
-  Binder& real(double v) { sqlite3_bind_double(s_, ++i_, v); return *this; }
-  Binder& integer(std::int64_t v) { sqlite3_bind_int64(s_, ++i_, v); return *this; }
-  Binder& null() { sqlite3_bind_null(s_, ++i_); return *this; }
-  Binder& real(const std::optional<double>& v) { return v ? real(*v) : null(); }
-  Binder& integer(const std::optional<std::uint64_t>& v) {
-    return v ? integer(static_cast<std::int64_t>(*v)) : null();
-  }
-
- private:
-  sqlite3_stmt* s_;
-  int i_ = 0;
-};
-
 }  // namespace
 
 SqliteRecording::SqliteRecording(const std::string& path, RecordingMode mode) : path_(path) {
@@ -64,22 +43,12 @@ SqliteRecording::SqliteRecording(const std::string& path, RecordingMode mode) : 
     if (mode == RecordingMode::Replace && !fs::remove(path_, ec))
       throw std::runtime_error(fmt::format("{}: cannot remove it ({})", path_, ec.message()));
   }
-  if (sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
-    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw std::runtime_error(fmt::format("{}: cannot open the SQLite database ({})", path_, message));
-  }
-  try {
-    exec(kSchema);
-    insert_estimate_ = prepare(
-        "INSERT OR IGNORE INTO estimates VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-    insert_residual_ = prepare("INSERT OR IGNORE INTO residuals VALUES (?,?,?,?,?,?,?,?)");
-    insert_status_ = prepare("INSERT OR IGNORE INTO status VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  } catch (...) {
-    close();
-    throw;
-  }
+  db_ = std::make_unique<SqliteDatabase>(path_, true);
+  db_->exec(kSchema);
+  insert_estimate_ = SqliteStatement(
+      *db_, "INSERT OR IGNORE INTO estimates VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  insert_residual_ = SqliteStatement(*db_, "INSERT OR IGNORE INTO residuals VALUES (?,?,?,?,?,?,?,?)");
+  insert_status_ = SqliteStatement(*db_, "INSERT OR IGNORE INTO status VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
 }
 
 SqliteRecording::~SqliteRecording() {
@@ -90,43 +59,17 @@ SqliteRecording::~SqliteRecording() {
   }
 }
 
-void SqliteRecording::fail(const std::string& what) const {
-  throw std::runtime_error(fmt::format("{}: {} ({})", path_, what, db_ ? sqlite3_errmsg(db_) : "closed"));
-}
-
-void SqliteRecording::exec(const char* sql) {
-  char* message = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string text = message ? message : "unknown error";
-    sqlite3_free(message);
-    throw std::runtime_error(fmt::format("{}: {}", path_, text));
-  }
-}
-
-sqlite3_stmt* SqliteRecording::prepare(const char* sql) {
-  sqlite3_stmt* statement = nullptr;
-  if (sqlite3_prepare_v2(db_, sql, -1, &statement, nullptr) != SQLITE_OK) fail("cannot prepare an insert");
-  return statement;
-}
-
-void SqliteRecording::begin() {
-  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
-  if (!in_transaction_) {
-    exec("BEGIN");
-    in_transaction_ = true;
-  }
-}
-
-bool SqliteRecording::step(sqlite3_stmt* statement) {
-  if (sqlite3_step(statement) != SQLITE_DONE) fail("insert failed");
-  return sqlite3_changes(db_) > 0;
+bool SqliteRecording::insert(SqliteStatement& statement) {
+  statement.step();
+  return db_->changes() > 0;
 }
 
 bool SqliteRecording::write(const RecordedEstimate& e) {
   if (auto why = problemWith(e)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
-  begin();
+  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
+  db_->begin();
   const Geodetic g = e.geodetic ? *e.geodetic : ecefToGeodetic(e.position);
-  Binder b(insert_estimate_);
+  SqliteStatement& b = insert_estimate_.reset();
   b.text(e.vehicle_id).text(estimatorName(e.estimator)).text(estimateRowKindName(e.kind)).integer(e.time);
   for (int i = 0; i < 3; ++i) b.real(e.position[i]);
   for (int i = 0; i < 3; ++i) b.real(e.velocity ? std::optional<double>((*e.velocity)[i]) : std::nullopt);
@@ -137,49 +80,42 @@ bool SqliteRecording::write(const RecordedEstimate& e) {
   for (const auto& [i, j] : kUpper)
     b.real(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
   b.real(windowToFile(e.window_s));
-  return step(insert_estimate_);
+  return insert(b);
 }
 
 bool SqliteRecording::write(const RecordedResidual& r) {
   if (auto why = problemWith(r)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
-  begin();
-  Binder b(insert_residual_);
+  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
+  db_->begin();
+  SqliteStatement& b = insert_residual_.reset();
   b.text(r.vehicle_id).text(estimatorName(r.estimator)).integer(r.time);
   b.text(r.system ? std::string(1, systemLetter(*r.system)) : std::string("L")).integer(r.prn);
   b.real(r.residual).real(r.sigma).real(r.weight);
-  return step(insert_residual_);
+  return insert(b);
 }
 
 bool SqliteRecording::write(const RecordedStatus& s) {
   if (auto why = problemWith(s)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
-  begin();
-  Binder b(insert_status_);
+  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
+  db_->begin();
+  SqliteStatement& b = insert_status_.reset();
   b.text(s.vehicle_id).integer(s.time).text(estimatorName(s.estimator)).real(windowToFile(s.window_s));
   b.integer(s.states).integer(s.factors).integer(s.received_imu).integer(s.received_gnss).integer(s.received_fix);
   b.integer(s.rejected).real(s.latency_p50_us).real(s.latency_p99_us).integer(s.memory_bytes).real(s.processing_s);
-  return step(insert_status_);
+  return insert(b);
 }
 
 void SqliteRecording::commit() {
-  if (db_ && in_transaction_) {
-    exec("COMMIT");
-    in_transaction_ = false;
-  }
+  if (db_) db_->commit();
 }
 
 void SqliteRecording::close() {
   if (!db_) return;
-  std::string error;
-  try {
-    commit();
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  for (sqlite3_stmt* s : {insert_estimate_, insert_residual_, insert_status_}) sqlite3_finalize(s);
-  insert_estimate_ = insert_residual_ = insert_status_ = nullptr;
-  sqlite3_close(db_);
-  db_ = nullptr;
-  if (!error.empty()) throw std::runtime_error(error);
+  insert_estimate_ = SqliteStatement();
+  insert_residual_ = SqliteStatement();
+  insert_status_ = SqliteStatement();
+  std::unique_ptr<SqliteDatabase> db = std::move(db_);
+  db->close();
 }
 
 }  // namespace canyon

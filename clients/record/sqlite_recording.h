@@ -7,12 +7,12 @@
 // of every committed transaction and none of a partial one. A unique index on each table's row
 // identity (see row_keys.h) makes a row offered twice a no-op (INSERT OR IGNORE), which is how
 // --append continues a database without duplicates.
-#include <sqlite3.h>
-
+#include <memory>
 #include <string>
 
 #include "clients/record/recording_session.h"
 #include "solver/evaluation/recording.h"
+#include "solver/storage/sqlite_database.h"
 
 namespace canyon {
 
@@ -36,18 +36,13 @@ class SqliteRecording {
   const std::string& path() const { return path_; }
 
  private:
-  void exec(const char* sql);
-  sqlite3_stmt* prepare(const char* sql);
-  bool step(sqlite3_stmt* statement);
-  void begin();
-  [[noreturn]] void fail(const std::string& what) const;
+  bool insert(SqliteStatement& statement);  // true when the row was new
 
   std::string path_;
-  sqlite3* db_ = nullptr;
-  sqlite3_stmt* insert_estimate_ = nullptr;
-  sqlite3_stmt* insert_residual_ = nullptr;
-  sqlite3_stmt* insert_status_ = nullptr;
-  bool in_transaction_ = false;
+  std::unique_ptr<SqliteDatabase> db_;
+  SqliteStatement insert_estimate_;
+  SqliteStatement insert_residual_;
+  SqliteStatement insert_status_;
 };
 
 }  // namespace canyon

@@ -18,3 +18,12 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon-record AND TA
                    ${CMAKE_CURRENT_BINARY_DIR}/dds_loop_equals_offline 90)
   set_tests_properties(eval.dds_loop_equals_offline PROPERTIES LABELS eval TIMEOUT 600)
 endif()
+
+# canyon-server killed (SIGKILL) mid-stream and restarted on its journal: the recording across the
+# crash equals canyon-offline's, nothing lost or doubled. DDS domain 91, loopback config.
+if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon-record AND TARGET canyon-sim)
+  add_test(NAME eval.server_crash_equals_offline
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_crash_equals_offline.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/server_crash_equals_offline 91)
+  set_tests_properties(eval.server_crash_equals_offline PROPERTIES LABELS eval TIMEOUT 300)
+endif()

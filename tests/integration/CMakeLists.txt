@@ -16,7 +16,7 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGE
   file(GLOB CANYON_SERVER_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
   add_executable(canyon_server_core_tests ${CANYON_SERVER_CORE_TEST_SOURCES})
   target_link_libraries(canyon_server_core_tests PRIVATE canyon_server_core canyon_client_common canyon_integration_support
-                        GTest::gtest GTest::gtest_main)
+                        SQLite::SQLite3 GTest::gtest GTest::gtest_main)
   target_compile_definitions(canyon_server_core_tests PRIVATE CANYON_CONFIG_DIR="${CANYON_SOURCE_DIR}/config")
   gtest_discover_tests(canyon_server_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -40,3 +40,11 @@ if(CANYON_BUILD_BENCHMARKS AND TARGET canyon-server AND TARGET canyon_sim AND TA
   target_compile_definitions(canyon-bench-server PRIVATE CANYON_SERVER_EXE="$<TARGET_FILE:canyon-server>")
   add_dependencies(canyon-bench-server canyon-server)
 endif()
+
+# canyon-bench-journal: the cost of the server's input journal per GNSS step (docs/performance.md).
+if(CANYON_BUILD_BENCHMARKS AND TARGET canyon_server_core)
+  find_package(benchmark REQUIRED)
+  add_executable(canyon-bench-journal bench/bench_journal_main.cpp)
+  target_link_libraries(canyon-bench-journal PRIVATE canyon_server_core benchmark::benchmark)
+endif()
+

@@ -26,6 +26,7 @@ FOLDER_LAYER = {
     "solver/estimation": "estimators",
     "solver/log": "log",
     "solver/evaluation": "evaluation",
+    "solver/storage": "storage",         # SQLite, owned
     "server": "server",
     "clients/common": "client library",
     "clients/adapters": "client library",
@@ -35,7 +36,7 @@ CLIENT_PROGRAMS = ["ctl", "eval", "offline", "record", "replay", "sim", "ubx2log
 for program in CLIENT_PROGRAMS:
     FOLDER_LAYER["clients/" + program] = "client " + program
 
-SOLVER = ["gnss", "vocabulary", "factors", "sparse", "incremental", "estimators", "log", "evaluation"]
+SOLVER = ["gnss", "vocabulary", "factors", "sparse", "incremental", "estimators", "log", "evaluation", "storage"]
 ALLOWED = {
     "contract": ["dds"],
     "conversions": ["contract", "dds", "gnss", "log"],
@@ -46,6 +47,7 @@ ALLOWED = {
     "incremental": ["factors", "vocabulary", "gnss"],
     "estimators": ["incremental", "sparse", "factors", "vocabulary", "gnss"],
     "log": ["gnss"],
+    "storage": [],
     "evaluation": ["log", "estimators", "incremental", "sparse", "factors", "vocabulary", "gnss"],
     "server": ["conversions", "contract", "dds"] + SOLVER,
     "client library": ["client library", "conversions", "contract", "dds"] + SOLVER,
@@ -60,6 +62,7 @@ TARGET_LAYER = {
     "canyon_solver": "estimators",
     "canyon_log": "log",
     "canyon_evaluation": "evaluation",
+    "canyon_storage": "storage",
 }
 
 PRODUCT_ROOTS = ("idl", "solver", "server", "clients")

@@ -1,0 +1,275 @@
+// The server's input journal: every kind of entry reads back bit for bit after a reopen; a damaged
+// row is refused naming it while the others are read; a transaction cut by a killed process is not
+// in the journal; expired samples leave in bounded batches while control orders stay; and a
+// session rebuilt from the journal of another continues exactly as the original does.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "server/journal.h"
+#include "server/vehicle_session.h"
+#include "support/simulated_drive.h"
+
+namespace canyon {
+namespace {
+
+namespace fs = std::filesystem;
+
+class JournalTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / fmt::format("canyon_journal_test_{}_{}", ::getpid(),
+                                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  JournalOptions options() const {
+    JournalOptions o;
+    o.path = (dir_ / "journal.db").string();
+    return o;
+  }
+  fs::path dir_;
+};
+
+SequencedImu imuAt(GpsNanos t, std::uint64_t seq) {
+  SequencedImu s;
+  s.seq = seq;
+  s.sample.time = t;
+  s.sample.specific_force = Vec3(0.1 + 1e-17, -9.80665, 1.0 / 3.0);
+  s.sample.angular_rate = Vec3(1e-9, -2e-5, 0.5);
+  return s;
+}
+
+GnssEpoch pseudorangesAt(GpsNanos t, std::uint64_t seq) {
+  PseudorangeEpoch e;
+  e.time = t;
+  for (int prn = 1; prn <= 3; ++prn) {
+    SatelliteObservation o;
+    o.system = prn == 3 ? GnssSystem::Galileo : GnssSystem::GPS;
+    o.prn = prn;
+    o.pseudorange = 2.2e7 + prn / 7.0;
+    o.sat_position = Vec3(1.5e7 + prn, -2e7 / 3.0, 1e7 * prn);
+    o.satellite_clock = 1e-4 * prn / 3.0;
+    o.elevation = 0.3 * prn;
+    o.cn0 = 40 + prn;
+    e.observations.push_back(o);
+  }
+  return GnssEpoch{seq, e};
+}
+
+GnssEpoch fixAt(GpsNanos t, std::uint64_t seq) {
+  PositionFix f;
+  f.time = t;
+  f.position = Vec3(-2418000.123456789, 5385000.987654321, 2405000.5 / 3.0);
+  f.hdop = 1.7;
+  return GnssEpoch{seq, f};
+}
+
+template <class T>
+bool sameBits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+TEST_F(JournalTest, EveryKindOfEntryReadsBackBitForBitAfterAReopen) {
+  const ControlOrder window{ControlCommand::SetWindow, EstimatorKind::FgoTc, 7.25};
+  const ControlOrder batch{ControlCommand::SetWindow, std::nullopt, std::numeric_limits<double>::infinity()};
+  const ControlOrder reset{ControlCommand::Reset, EstimatorKind::EkfLc, 0};
+  {
+    Journal j(options());
+    j.append("car 1", imuAt(1'000'000'001, 5));
+    j.append("car 1", pseudorangesAt(1'010'000'000, 6));
+    j.append("car 1", fixAt(1'010'000'000, 7));
+    j.append("car 1", window);
+    j.append("car 1", batch);
+    j.append("car 1", reset);
+    j.markPublished("car 1");
+    j.append("other", imuAt(5, 0));
+    j.commit();
+  }
+  Journal j(options());
+  EXPECT_EQ(j.vehicles(), (std::vector<std::string>{"car 1", "other"}));
+  const JournalContents c = j.read("car 1");
+  ASSERT_TRUE(c.issues.empty()) << c.issues.front();
+  ASSERT_EQ(c.entries.size(), 7u);
+  const auto& imu = std::get<SequencedImu>(c.entries[0]);
+  EXPECT_EQ(imu.seq, 5u);
+  EXPECT_EQ(imu.sample.time, 1'000'000'001);
+  EXPECT_TRUE(sameBits(imu.sample.specific_force, imuAt(0, 0).sample.specific_force));
+  EXPECT_TRUE(sameBits(imu.sample.angular_rate, imuAt(0, 0).sample.angular_rate));
+  const auto& epoch = std::get<GnssEpoch>(c.entries[1]);
+  EXPECT_EQ(epoch.seq, 6u);
+  const auto& pr = std::get<PseudorangeEpoch>(epoch.data);
+  const GnssEpoch reference = pseudorangesAt(0, 0);
+  const auto& want = std::get<PseudorangeEpoch>(reference.data);
+  ASSERT_EQ(pr.observations.size(), want.observations.size());
+  for (std::size_t i = 0; i < pr.observations.size(); ++i) {
+    EXPECT_EQ(pr.observations[i].system, want.observations[i].system);
+    EXPECT_EQ(pr.observations[i].pseudorange, want.observations[i].pseudorange);
+    EXPECT_TRUE(sameBits(pr.observations[i].sat_position, want.observations[i].sat_position));
+    EXPECT_EQ(pr.observations[i].satellite_clock, want.observations[i].satellite_clock);
+  }
+  const auto& fix = std::get<PositionFix>(std::get<GnssEpoch>(c.entries[2]).data);
+  const GnssEpoch reference_fix = fixAt(0, 0);
+  EXPECT_TRUE(sameBits(fix.position, std::get<PositionFix>(reference_fix.data).position));
+  const auto& w = std::get<ControlOrder>(c.entries[3]);
+  EXPECT_EQ(w.command, ControlCommand::SetWindow);
+  EXPECT_EQ(w.estimator, EstimatorKind::FgoTc);
+  EXPECT_EQ(w.window_s, 7.25);
+  EXPECT_FALSE(std::get<ControlOrder>(c.entries[4]).estimator);
+  EXPECT_TRUE(std::isinf(std::get<ControlOrder>(c.entries[4]).window_s));
+  EXPECT_EQ(std::get<ControlOrder>(c.entries[5]).command, ControlCommand::Reset);
+  EXPECT_TRUE(std::holds_alternative<PublishedMark>(c.entries[6]));
+  EXPECT_EQ(j.read("other").entries.size(), 1u);
+}
+
+TEST_F(JournalTest, DamagedRowIsRefusedNamingItAndTheOthersAreRead) {
+  {
+    Journal j(options());
+    for (int i = 0; i < 3; ++i) j.append("car", imuAt(1'000'000'000 + i, static_cast<std::uint64_t>(i)));
+    j.commit();
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(options().path.c_str(), &db), SQLITE_OK);
+  // One digit of the second sample's text changes, as a bad sector would change it.
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE journal SET body = replace(body, '1000000001', '1000000009') WHERE id = 2",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  Journal j(options());
+  const JournalContents c = j.read("car");
+  ASSERT_EQ(c.issues.size(), 1u);
+  EXPECT_NE(c.issues[0].find("journal row 2"), std::string::npos) << c.issues[0];
+  EXPECT_NE(c.issues[0].find("checksum"), std::string::npos) << c.issues[0];
+  ASSERT_EQ(c.entries.size(), 2u);
+  EXPECT_EQ(std::get<SequencedImu>(c.entries[1]).sample.time, 1'000'000'002);
+}
+
+TEST_F(JournalTest, TransactionCutByAKilledProcessIsNotInTheJournal) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    Journal j(options());
+    j.append("car", imuAt(1, 0));
+    j.commit();
+    for (int i = 2; i < 500; ++i) j.append("car", imuAt(i, static_cast<std::uint64_t>(i)));  // never committed
+    ::kill(::getpid(), SIGKILL);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  Journal j(options());
+  const JournalContents c = j.read("car");
+  EXPECT_TRUE(c.issues.empty());
+  ASSERT_EQ(c.entries.size(), 1u) << "only the committed sample";
+  EXPECT_EQ(std::get<SequencedImu>(c.entries[0]).sample.time, 1);
+}
+
+TEST_F(JournalTest, ExpiredSamplesLeaveInBoundedBatchesAndControlOrdersStay) {
+  JournalOptions o = options();
+  o.retention_s = 10;
+  o.compact_batch = 5;
+  Journal j(o);
+  j.append("car", ControlOrder{ControlCommand::SetWindow, EstimatorKind::FgoTc, 3.0});
+  for (int s = 0; s <= 30; ++s) j.append("car", fixAt(fromSeconds(1000.0 + s), static_cast<std::uint64_t>(s)));
+  j.commit();
+  EXPECT_EQ(j.rows("car"), 32 - 5) << "one commit deletes at most compact_batch rows";
+  for (int i = 0; i < 10; ++i) {
+    j.markPublished("car");
+    j.commit();
+  }
+  const JournalContents c = j.read("car");
+  ASSERT_FALSE(c.entries.empty());
+  EXPECT_TRUE(std::holds_alternative<ControlOrder>(c.entries.front())) << "the window order is kept";
+  GpsNanos oldest = std::numeric_limits<GpsNanos>::max();
+  for (const JournalEntry& e : c.entries)
+    if (const auto* g = std::get_if<GnssEpoch>(&e)) oldest = std::min(oldest, g->time());
+  EXPECT_EQ(oldest, fromSeconds(1020.0)) << "samples older than the newest (1030 s) minus 10 s are gone";
+}
+
+TEST_F(JournalTest, BadControlEntriesAreRefusedWithTheReason) {
+  std::string why;
+  EXPECT_FALSE(controlFromJournal("set-window fgo-tc", why));
+  EXPECT_NE(why.find("COMMAND ESTIMATOR WINDOW"), std::string::npos) << why;
+  EXPECT_FALSE(controlFromJournal("explode all 1", why));
+  EXPECT_NE(why.find("unknown command 'explode'"), std::string::npos) << why;
+  EXPECT_FALSE(controlFromJournal("enable gtsam 1", why));
+  EXPECT_NE(why.find("unknown estimator 'gtsam'"), std::string::npos) << why;
+  EXPECT_FALSE(controlFromJournal("set-window all 1x", why));
+  EXPECT_NE(why.find("not a number"), std::string::npos) << why;
+  EXPECT_THROW(journalBody(ControlOrder{ControlCommand::GetWindow, std::nullopt, 0}), std::invalid_argument);
+}
+
+// Feeds `records` [from, to) to `session` one step per GNSS epoch (flushing, so nothing waits).
+std::vector<EpochOutcome> feed(VehicleSession& session, const std::vector<LogRecord>& records, std::size_t from,
+                               std::size_t to) {
+  std::vector<EpochOutcome> out;
+  const auto now = WallClock::now();
+  std::uint64_t seq = from;
+  for (std::size_t i = from; i < to; ++i) {
+    const LogRecord& r = records[i];
+    if (const auto* imu = std::get_if<ImuSample>(&r)) {
+      EXPECT_FALSE(session.addImu(SequencedImu{seq++, *imu}, now));
+      continue;
+    }
+    if (const auto* e = std::get_if<PseudorangeEpoch>(&r)) EXPECT_FALSE(session.addEpoch(GnssEpoch{seq++, *e}, now));
+    if (const auto* f = std::get_if<PositionFix>(&r)) EXPECT_FALSE(session.addEpoch(GnssEpoch{seq++, *f}, now));
+    SessionStep step = session.step(now, true, true);
+    for (EpochOutcome& o : step.epochs) out.push_back(std::move(o));
+  }
+  return out;
+}
+
+TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOriginal) {
+  std::vector<LogRecord> records;
+  for (const LogRecord& r : test::streamedRecords(test::simulatedDrive()))
+    if (!std::holds_alternative<GroundTruth>(r)) records.push_back(r);
+  const std::size_t half = records.size() / 2;
+  SessionOptions so;
+  so.estimator.smoother.window = Window::ofSeconds(10);
+  Journal journal(options());
+  VehicleSession original("car", so);
+  original.journalTo(&journal);
+  feed(original, records, 0, half / 2);
+  ASSERT_TRUE(original.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 5.0}).ok);
+  feed(original, records, half / 2, half);
+  journal.commit();
+
+  VehicleSession rebuilt("car", so);
+  const JournalContents contents = journal.read("car");
+  ASSERT_TRUE(contents.issues.empty());
+  for (const JournalEntry& e : contents.entries) rebuilt.replay(e);
+  EXPECT_EQ(rebuilt.window(EstimatorKind::FgoTc), 5.0) << "the window order was journaled";
+  EXPECT_EQ(rebuilt.newestEpochTime(), original.newestEpochTime());
+
+  // The IMU the original still held (after its newest epoch) was never processed, so never
+  // journaled: the client sends it again (canyon-replay --resume starts after the newest epoch).
+  std::size_t resume = 0;
+  for (std::size_t i = 0; i < half; ++i)
+    if (!std::holds_alternative<ImuSample>(records[i]) && recordTime(records[i]) <= rebuilt.newestEpochTime())
+      resume = i + 1;
+  ASSERT_LT(resume, half) << "the original held IMU after its newest epoch";
+  const std::vector<EpochOutcome> a = feed(original, records, half, records.size());
+  const std::vector<EpochOutcome> b = feed(rebuilt, records, resume, records.size());
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 50u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].estimators.size(), b[i].estimators.size());
+    for (std::size_t k = 0; k < a[i].estimators.size(); ++k) {
+      const VecX& x = a[i].estimators[k].result.newest.state;
+      const VecX& y = b[i].estimators[k].result.newest.state;
+      ASSERT_EQ(x.size(), y.size());
+      ASSERT_EQ(std::memcmp(x.data(), y.data(), sizeof(double) * x.size()), 0)
+          << estimatorName(a[i].estimators[k].kind) << " at epoch " << i << " after the rebuild";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace canyon

@@ -105,6 +105,35 @@ std::optional<ControlOrder> controlFromJournal(const std::string& body, std::str
   return order;
 }
 
+std::optional<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
+                                                const std::string& row_name, std::string& why) {
+  if (kind == kPublished) return JournalEntry{PublishedMark{}};
+  if (kind == kControl) {
+    if (auto order = controlFromJournal(body, why)) return JournalEntry{*order};
+    return std::nullopt;
+  }
+  if (kind != kImu && kind != kPseudoranges && kind != kFix) {
+    why = fmt::format("unknown kind {}", kind);
+    return std::nullopt;
+  }
+  std::istringstream in(fmt::format("{} {}\n{}", kLogMagic, kLogVersion, body));
+  const Log log = readLog(in, row_name);
+  const LogIssue* error = nullptr;  // warnings (e.g. too few satellites for a fix) were the live sample's too
+  for (const LogIssue& issue : log.issues)
+    if (!error && issue.severity == IssueSeverity::Error) error = &issue;
+  if (error || log.records.size() != 1) {
+    why = error ? describe(*error) : fmt::format("{} records where one was expected", log.records.size());
+    return std::nullopt;
+  }
+  const LogRecord& r = log.records.front();
+  if (kind == kImu && std::holds_alternative<ImuSample>(r)) return JournalEntry{SequencedImu{seq, std::get<ImuSample>(r)}};
+  if (kind == kPseudoranges && std::holds_alternative<PseudorangeEpoch>(r))
+    return JournalEntry{GnssEpoch{seq, std::get<PseudorangeEpoch>(r)}};
+  if (kind == kFix && std::holds_alternative<PositionFix>(r)) return JournalEntry{GnssEpoch{seq, std::get<PositionFix>(r)}};
+  why = fmt::format("kind {} does not match its content", kind);
+  return std::nullopt;
+}
+
 struct Journal::Statements {
   explicit Statements(const std::string& path) : db(path, true) {}
   SqliteDatabase db;
@@ -227,35 +256,11 @@ JournalContents Journal::read(const std::string& vehicle) {
       refuse("its checksum does not match its content (damaged): not read");
       continue;
     }
-    if (kind == kPublished) {
-      out.entries.emplace_back(PublishedMark{});
-      continue;
-    }
-    if (kind == kControl) {
-      std::string why;
-      if (auto order = controlFromJournal(body, why)) out.entries.emplace_back(*order);
-      else refuse(why);
-      continue;
-    }
-    std::istringstream in(fmt::format("{} {}\n{}", kLogMagic, kLogVersion, body));
-    const Log log = readLog(in, fmt::format("journal row {}", id));
-    const LogIssue* error = nullptr;  // warnings (e.g. too few satellites for a fix) were the live sample's too
-    for (const LogIssue& issue : log.issues)
-      if (!error && issue.severity == IssueSeverity::Error) error = &issue;
-    if (error || log.records.size() != 1) {
-      refuse(error ? describe(*error) : fmt::format("{} records where one was expected", log.records.size()));
-      continue;
-    }
-    const LogRecord& r = log.records.front();
-    if (kind == kImu && std::holds_alternative<ImuSample>(r)) {
-      out.entries.emplace_back(SequencedImu{seq, std::get<ImuSample>(r)});
-    } else if (kind == kPseudoranges && std::holds_alternative<PseudorangeEpoch>(r)) {
-      out.entries.emplace_back(GnssEpoch{seq, std::get<PseudorangeEpoch>(r)});
-    } else if (kind == kFix && std::holds_alternative<PositionFix>(r)) {
-      out.entries.emplace_back(GnssEpoch{seq, std::get<PositionFix>(r)});
-    } else {
-      refuse(fmt::format("kind {} does not match its content", kind));
-    }
+    std::string why;
+    if (auto entry = journalEntryFromRow(kind, seq, body, fmt::format("journal row {}", id), why))
+      out.entries.push_back(std::move(*entry));
+    else
+      refuse(why);
   }
   return out;
 }

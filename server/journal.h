@@ -81,5 +81,8 @@ class Journal {
 std::string journalBody(const AlignedSample& sample);
 std::string journalBody(const ControlOrder& order);
 std::optional<ControlOrder> controlFromJournal(const std::string& body, std::string& why);
+// One row's entry from its kind, seq and payload; nullopt with `why` when they do not make one.
+std::optional<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
+                                                const std::string& row_name, std::string& why);
 
 }  // namespace canyon

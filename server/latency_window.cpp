@@ -1,7 +1,8 @@
 #include "server/latency_window.h"
 
 #include <algorithm>
-#include <cmath>
+
+#include "solver/percentile.h"
 
 namespace canyon {
 
@@ -18,13 +19,6 @@ void LatencyWindow::add(double seconds) {
   next_ = (next_ + 1) % capacity_;
 }
 
-double LatencyWindow::percentile(double p) const {
-  if (values_.empty()) return 0;
-  std::vector<double> sorted = values_;
-  const auto rank = static_cast<std::size_t>(std::ceil(std::clamp(p, 0.0, 100.0) / 100.0 * sorted.size()));
-  const std::size_t index = rank == 0 ? 0 : rank - 1;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(index), sorted.end());
-  return sorted[index];
-}
+double LatencyWindow::percentile(double p) const { return nearestRankPercentile(values_, p); }
 
 }  // namespace canyon

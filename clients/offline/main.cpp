@@ -15,6 +15,7 @@
 #include "solver/evaluation/offline_run.h"
 #include "solver/evaluation/recorded_runs.h"
 #include "solver/evaluation/recording_writer.h"
+#include "solver/evaluation/update_timing.h"
 #include "solver/log/log_reader.h"
 #include "solver/window.h"
 
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
                "against its ground truth (the paper's Table 2 and Fig. 8)."};
   std::string log_path, config_path, window_text, sweep_text, record_dir;
   std::vector<std::string> estimator_names, window_change_texts;
-  bool fixed_only = false, quiet_issues = false;
+  bool fixed_only = false, quiet_issues = false, timing = false;
   app.add_option("log", log_path, "canonical log (see docs/log-format.md)")->required()->check(CLI::ExistingFile);
   app.add_option("-c,--config", config_path, "estimator config (YAML, see config/canyon.yaml); defaults are the paper's")
       ->check(CLI::ExistingFile);
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--record", record_dir,
                  "also write the run as a recording in this directory for canyon-eval (docs/recording-format.md); "
                  "an earlier recording there is replaced");
+  app.add_flag("--timing", timing,
+               "also print the time per update of each estimator: p50, p99, max and total, wall clock and CPU "
+               "(docs/performance.md)");
   app.add_flag("--quiet-issues", quiet_issues, "do not list the log's rejected lines (the count is still printed)");
   CLI11_PARSE(app, argc, argv);
 
@@ -125,6 +129,15 @@ int main(int argc, char** argv) {
     if (isFactorGraph(r.kind)) smoothed.push_back(evaluateRun(r, run.truth, EstimateKind::Smoothed, fixed_only, label));
   }
   std::cout << formatComparison("Real-time estimates (newest state at each epoch), 2D error in ENU:", realtime) << "\n";
+  if (timing) {
+    std::vector<TimingRow> rows;
+    for (const EstimatorRun& r : run.runs) {
+      std::string label(estimatorName(r.kind));
+      if (isFactorGraph(r.kind)) label += " " + windowLabel(r.window_s);
+      rows.push_back({label, summarize(r.update_times)});
+    }
+    std::cout << formatTimingTable("Time per update:", rows) << "\n";
+  }
   if (!smoothed.empty())
     std::cout << formatComparison("Smoothed FGO estimates (each state's final value), 2D error in ENU:", smoothed)
               << "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "solver/geodesy.h"
+#include "solver/percentile.h"
 
 namespace canyon {
 
@@ -17,10 +18,8 @@ ErrorStatistics computeStatistics(std::vector<double> errors) {
   s.mean = sum / n;
   s.rms = std::sqrt(sum_sq / n);
   s.std = std::sqrt(std::max(0.0, sum_sq / n - s.mean * s.mean));
-  std::sort(errors.begin(), errors.end());
-  const size_t rank = static_cast<size_t>(std::ceil(0.95 * n));
-  s.p95 = errors[std::clamp<size_t>(rank, 1, errors.size()) - 1];
-  s.max = errors.back();
+  s.p95 = nearestRankPercentile(errors, 95);
+  s.max = *std::max_element(errors.begin(), errors.end());
   return s;
 }
 

@@ -45,6 +45,10 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     for (const StateEstimate& d : r.departed) run.smoothed.push_back(d);
     if (observer) observer(run.kind, r);
   };
+  auto noteUpdateTime = [&](size_t i, const UpdateStopwatch& watch) {
+    out.runs[i].update_times.wall_s.push_back(watch.wallSeconds());
+    out.runs[i].update_times.cpu_s.push_back(watch.cpuSeconds());
+  };
   auto applyChanges = [&](size_t i) {
     FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators[i].get());
     if (!fgo) return;
@@ -63,13 +67,19 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
         if (e.coupling() == Coupling::Tight) {
           applyChanges(i);
           ++offered[i];
-          process(i, e.addPseudoranges(*epoch));
+          const UpdateStopwatch watch;
+          EpochResult result = e.addPseudoranges(*epoch);
+          noteUpdateTime(i, watch);
+          process(i, std::move(result));
         }
       } else if (const auto* fix = std::get_if<PositionFix>(&record)) {
         if (e.coupling() == Coupling::Loose) {
           applyChanges(i);
           ++offered[i];
-          process(i, e.addFix(*fix));
+          const UpdateStopwatch watch;
+          EpochResult result = e.addFix(*fix);
+          noteUpdateTime(i, watch);
+          process(i, std::move(result));
         }
       }
       out.runs[i].seconds += std::chrono::duration<double>(Clock::now() - start).count();

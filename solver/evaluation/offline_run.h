@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "solver/estimation/estimator.h"
+#include "solver/evaluation/update_timing.h"
 #include "solver/evaluation/error_statistics.h"
 #include "solver/log/log_record.h"
 
@@ -24,6 +25,7 @@ struct EstimatorRun {
   std::vector<std::string> refused;       // reasons of epochs that were not processed
   double seconds = 0;                     // processing time of all epochs (IMU buffering included)
   int epochs = 0;
+  UpdateTimes update_times;               // per GNSS epoch offered (solver/evaluation/update_timing.h)
 };
 
 // A window change to apply before the epoch with this index (0-based count of epochs offered to

@@ -79,4 +79,12 @@ expect_failure 3 "plot failed" "$eval" rec --truth sim.log --plots plots_bad --p
 expect_failure 2 "--residual-window" "$eval" rec --truth sim.log --residual-window -5
 expect_failure 2 "recording" "$eval" --truth sim.log
 "$eval" --help | grep -q -- "--residual-epoch" || fail "--help does not list --residual-epoch"
+
+# --timing: one row per estimator, as many updates as the estimator processed epochs.
+"$offline" sim.log -w 10 --timing --quiet-issues > timing.txt
+epochs=$(awk '$1 == "epochs" { print $2; exit }' timing.txt)
+for e in ekf-lc ekf-tc fgo-lc fgo-tc; do
+  updates=$(block timing.txt "Time per update:" | awk -v e=$e '$1 == e { print $(e ~ /^fgo/ ? 4 : 2) }')
+  [ -n "$updates" ] && [ "$updates" -ge "$epochs" ] || fail "--timing: $e has '$updates' updates for $epochs epochs"
+done
 echo "PASS"

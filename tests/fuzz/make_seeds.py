@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Writes the generated seed inputs of the fuzz targets that take binary input.
 
-usage: make_seeds.py ubx_decoder|wire_samples OUT_DIR
+usage: make_seeds.py ubx_decoder|wire_samples|journal_rows OUT_DIR
 
 ubx_decoder: well-formed UBX frames (NAV-PVT, RXM-RAWX with GPS and GLONASS measurements,
 RXM-SFRBX words, an unknown message, a frame with a bad checksum, a cut frame), alone and
 concatenated, so the fuzzer starts past the checksum. wire_samples: one input per sample type
-(the first byte picks it), the rest pseudo-random with a fixed seed.
+(the first byte picks it), the rest pseudo-random with a fixed seed. journal_rows: one row of each
+kind the server journals (kind byte, then the payload it writes).
 """
 import os
 import random
@@ -70,10 +71,33 @@ def wire_seeds():
     return {n: bytes([k]) + bytes(rnd.getrandbits(8) for _ in range(600)) for k, n in enumerate(names)}
 
 
+def journal_seeds():
+    """Journal rows: a kind byte (server/journal.cpp's numbering) and the payload the server writes."""
+    sat = ("SAT G03 22494626.190825794 -608616.139938075 25653588.54073633 -6851324.3586046 -409.45105740123995 "
+           "-814.110189054709 -3011.9212308004485 -203730.59353625786 8.746492941866913 4.205298624819105 "
+           "35.27593632407912 213.03386439824962 40.713141528988665 -2509.1873853184657\n")
+    rows = {
+        "imu": (0, "IMU 1330840800000000000 0.269 0.219 9.79 0.0022 0.0057 -0.0039 0.8546 0.0175 -0.0032 0.5189\n"),
+        "imu_raw": (0, "IMU 1330840800010000000 0.285 0.213 9.803 0.0061 -0.0028 -0.0056\n"),
+        "pseudoranges": (1, "GNSS 1330840800000000000 4\n" + sat + sat.replace("G03", "G07") +
+                         sat.replace("G03", "E11") + sat.replace("G03", "C20")),
+        "fix": (2, "FIX 1330840800000000000 -2417383.3650498935 5386431.275491286 2405189.5705666407 1.0597 10 "
+                   "5.9465 -6.9494 -0.2548 14.4356 1.5606 4.4004\n"),
+        "window": (3, "set-window fgo-tc 7.25"),
+        "batch": (3, "set-window all inf"),
+        "reset": (3, "reset all 0"),
+        "published": (4, ""),
+    }
+    return {name: bytes([kind]) + text.encode() for name, (kind, text) in rows.items()}
+
+
+GENERATORS = {"ubx_decoder": ubx_seeds, "wire_samples": wire_seeds, "journal_rows": journal_seeds}
+
+
 def main():
-    if len(sys.argv) != 3 or sys.argv[1] not in ("ubx_decoder", "wire_samples"):
+    if len(sys.argv) != 3 or sys.argv[1] not in GENERATORS:
         sys.exit(__doc__)
-    seeds = ubx_seeds() if sys.argv[1] == "ubx_decoder" else wire_seeds()
+    seeds = GENERATORS[sys.argv[1]]()
     os.makedirs(sys.argv[2], exist_ok=True)
     for name, data in seeds.items():
         with open(os.path.join(sys.argv[2], name), "wb") as f:

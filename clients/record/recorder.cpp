@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
+#include <numeric>
 
 #include "clients/record/wire_rows.h"
 #include "idl/bounded_string.h"
@@ -167,7 +169,16 @@ std::size_t Recorder::poll(std::chrono::milliseconds wait) {
   {
     auto batch = estimates_.take(kTakeBatch, wait);
     taken += batch.size();
-    for (std::size_t i = 0; i < batch.size(); ++i)
+    // A take returns the samples instance (vehicle, estimator) by instance; a writer numbers them
+    // per vehicle across its estimators, so they are handled in publication order: with two
+    // epochs in one batch, instance order would look like lost and reordered samples.
+    std::vector<std::size_t> order(batch.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return std::make_pair(batch.info(a).publication_handle, batch[a].seq) <
+             std::make_pair(batch.info(b).publication_handle, batch[b].seq);
+    });
+    for (std::size_t i : order)
       if (wanted(batch[i].vehicle_id)) handle(batch[i], batch.info(i));
   }
   {

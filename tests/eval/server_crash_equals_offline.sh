@@ -54,6 +54,7 @@ for _ in $(seq 1 300); do
 done
 kill -INT "$server2"; wait "$server2" || fail "the restarted server did not stop cleanly"
 kill -INT "$recorder"; wait "$recorder" || true
+grep -q " 0 estimates missed" record.log || fail "the recorder counted lost estimates: $(grep 'stopped' record.log)"
 
 "$bin/clients/offline/canyon-offline" sim.log -w 10 --record offline --quiet-issues > /dev/null
 "${check[@]}" same recording car-crash offline realtime final >&2 ||

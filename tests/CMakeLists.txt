@@ -11,7 +11,8 @@ endif()
 target_compile_definitions(canyon_unit_tests PRIVATE
   CANYON_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CANYON_CONFIG_DIR="${CANYON_SOURCE_DIR}/config"
-  CANYON_SHARED_DATA_DEFAULT="${CANYON_SOURCE_DIR}/../shared/data")
+  CANYON_SHARED_DATA_DEFAULT="${CANYON_SOURCE_DIR}/../shared/data"
+  CANYON_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(canyon_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Further suites (accuracy, integration over DDS, benchmarks) add their own folders.

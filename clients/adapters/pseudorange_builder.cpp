@@ -15,17 +15,28 @@ namespace canyon {
 namespace {
 
 // Group delay the signal's user subtracts from the broadcast clock, s.
-double groupDelay(const BroadcastEphemeris& e, std::uint8_t sig_id) {
-  switch (e.system) {
-    case GnssSystem::GPS: return e.group_delay_1;      // L1 C/A: TGD
-    case GnssSystem::Galileo: return e.group_delay_1;  // E1: BGD(E1,E5b)
-    case GnssSystem::BeiDou:
-      if (sig_id == 0 || sig_id == 1) return e.group_delay_1;  // B1I: TGD1
-      if (sig_id == 2 || sig_id == 3) return e.group_delay_2;  // B2I: TGD2
-      return 0.0;                                              // B3I: the clock's reference
-    case GnssSystem::GLONASS: return 0.0;
+double groupDelay(const BroadcastEphemeris& e, GroupDelayTerm term) {
+  switch (term) {
+    case GroupDelayTerm::First: return e.group_delay_1;
+    case GroupDelayTerm::Second: return e.group_delay_2;
+    case GroupDelayTerm::None: return 0.0;
   }
   return 0.0;
+}
+
+// The group delay term of a u-blox signal: GPS L1 C/A TGD, Galileo E1 BGD(E1,E5b), BeiDou B1I
+// TGD1 and B2I TGD2; B3I is the D1 clock's reference.
+GroupDelayTerm ubxGroupDelayTerm(GnssSystem system, std::uint8_t sig_id) {
+  switch (system) {
+    case GnssSystem::GPS:
+    case GnssSystem::Galileo: return GroupDelayTerm::First;
+    case GnssSystem::BeiDou:
+      if (sig_id == 0 || sig_id == 1) return GroupDelayTerm::First;
+      if (sig_id == 2 || sig_id == 3) return GroupDelayTerm::Second;
+      return GroupDelayTerm::None;
+    case GnssSystem::GLONASS: return GroupDelayTerm::None;
+  }
+  return GroupDelayTerm::None;
 }
 
 int preferenceRank(const std::vector<int>& preference, std::uint8_t sig_id) {
@@ -37,32 +48,30 @@ int preferenceRank(const std::vector<int>& preference, std::uint8_t sig_id) {
 
 PseudorangeBuilder::PseudorangeBuilder(PseudorangeBuilderOptions options) : options_(std::move(options)) {}
 
-std::optional<PseudorangeBuilder::Candidate> PseudorangeBuilder::candidateFor(const RawxMeasurement& m,
-                                                                              GnssSystem system, GpsNanos t_rx,
+std::optional<PseudorangeBuilder::Candidate> PseudorangeBuilder::candidateFor(const TrackedSignal& s, GpsNanos t_rx,
                                                                               const EphemerisStore& ephemerides) {
   std::string why;
-  const BroadcastEphemeris* eph = ephemerides.select(system, m.sv_id, t_rx, &why);
+  const BroadcastEphemeris* eph = ephemerides.select(s.system, s.prn, t_rx, &why);
   if (!eph) {
-    ++summary_.skipped[fmt::format("{}: {}", systemName(system), why)];
+    ++summary_.skipped[fmt::format("{}: {}", systemName(s.system), why)];
     return std::nullopt;
   }
-  const auto frequency = ubxSignalFrequency(m.gnss_id, m.sig_id, m.freq_id);
   Candidate c;
-  c.frequency_hz = frequency.value_or(0.0);
+  c.frequency_hz = s.frequency_hz;
   SatelliteObservation& obs = c.obs;
-  obs.system = system;
-  obs.prn = m.sv_id;
-  obs.pseudorange = m.pseudorange_m;
-  obs.cn0 = m.cn0_dbhz;
-  obs.doppler = m.doppler_hz;
+  obs.system = s.system;
+  obs.prn = s.prn;
+  obs.pseudorange = s.pseudorange_m;
+  obs.cn0 = s.cn0_dbhz;
+  obs.doppler = s.doppler_hz;
   // The receiver clock offset is in both t_rx and the pseudorange, so t_rx - pr / c is the
   // transmission time in system time up to the satellite clock offset.
-  const GpsNanos t_signal = t_rx - fromSeconds(m.pseudorange_m / kSpeedOfLight);
+  const GpsNanos t_signal = t_rx - fromSeconds(s.pseudorange_m / kSpeedOfLight);
   SatelliteState state = satelliteState(*eph, t_signal);
   for (int pass = 0; pass < 2; ++pass) state = satelliteState(*eph, t_signal - fromSeconds(state.clock_bias));
   obs.sat_position = state.position;
   obs.sat_velocity = state.velocity;
-  obs.satellite_clock = (state.clock_bias - groupDelay(*eph, m.sig_id)) * kSpeedOfLight;
+  obs.satellite_clock = (state.clock_bias - groupDelay(*eph, s.group_delay)) * kSpeedOfLight;
   return c;
 }
 
@@ -85,12 +94,7 @@ std::optional<Vec3> PseudorangeBuilder::ownPosition(const std::vector<Candidate>
   return std::nullopt;
 }
 
-PseudorangeEpoch PseudorangeBuilder::build(const RawxEpoch& rawx, const EphemerisStore& ephemerides,
-                                           const IonosphereCoefficients& ionosphere,
-                                           const std::optional<Vec3>& receiver_position) {
-  ++summary_.epochs;
-  const GpsNanos t_rx = rawx.time();
-
+std::vector<TrackedSignal> PseudorangeBuilder::chooseRawxSignals(const RawxEpoch& rawx) {
   // One signal per satellite: the best-ranked tracked signal of the preference list.
   std::map<std::pair<int, int>, const RawxMeasurement*> chosen;  // (system, prn) -> measurement
   for (const RawxMeasurement& m : rawx.measurements) {
@@ -129,13 +133,38 @@ PseudorangeEpoch PseudorangeBuilder::build(const RawxEpoch& rawx, const Ephemeri
     if (it != chosen.end() && it->second == &m) in_order.push_back(&m);
   }
 
-  std::vector<Candidate> candidates;
+  std::vector<TrackedSignal> signals;
   for (const RawxMeasurement* m : in_order) {
-    if (m->cn0_dbhz < options_.min_cn0_dbhz) {
+    TrackedSignal s;
+    s.system = *systemFromUbxGnssId(m->gnss_id);
+    s.prn = m->sv_id;
+    s.pseudorange_m = m->pseudorange_m;
+    s.cn0_dbhz = m->cn0_dbhz;
+    s.doppler_hz = m->doppler_hz;
+    s.frequency_hz = ubxSignalFrequency(m->gnss_id, m->sig_id, m->freq_id).value_or(0.0);
+    s.group_delay = ubxGroupDelayTerm(s.system, m->sig_id);
+    signals.push_back(s);
+  }
+  return signals;
+}
+
+PseudorangeEpoch PseudorangeBuilder::build(const RawxEpoch& rawx, const EphemerisStore& ephemerides,
+                                           const IonosphereCoefficients& ionosphere,
+                                           const std::optional<Vec3>& receiver_position) {
+  return build(rawx.time(), chooseRawxSignals(rawx), ephemerides, ionosphere, receiver_position);
+}
+
+PseudorangeEpoch PseudorangeBuilder::build(GpsNanos t_rx, const std::vector<TrackedSignal>& signals,
+                                           const EphemerisStore& ephemerides, const IonosphereCoefficients& ionosphere,
+                                           const std::optional<Vec3>& receiver_position) {
+  ++summary_.epochs;
+  std::vector<Candidate> candidates;
+  for (const TrackedSignal& signal : signals) {
+    if (signal.cn0_dbhz < options_.min_cn0_dbhz) {
       ++summary_.skipped["C/N0 below the minimum"];
       continue;
     }
-    if (auto c = candidateFor(*m, *systemFromUbxGnssId(m->gnss_id), t_rx, ephemerides)) candidates.push_back(*c);
+    if (auto c = candidateFor(signal, t_rx, ephemerides)) candidates.push_back(*c);
   }
 
   PseudorangeEpoch epoch;

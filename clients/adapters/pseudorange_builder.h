@@ -1,5 +1,6 @@
 #pragma once
-// Turns one RXM-RAWX epoch into canyon's PseudorangeEpoch: one signal per satellite, the
+// Turns one epoch of tracked signals (from RXM-RAWX or a RINEX observation file) into canyon's
+// PseudorangeEpoch: one signal per satellite, the
 // satellite's position, velocity and clock at the transmission time from the broadcast
 // ephemeris, and the ionospheric, tropospheric, elevation and azimuth terms seen from a receiver
 // position estimate, so that pr + satellite_clock - iono - tropo is the corrected pseudorange of
@@ -12,6 +13,7 @@
 //            B1I minus TGD1; B3I is the D1 clock's reference signal (no group delay). B1C (5) is
 //            not chosen: its group delay comes with B-CNAV1, which is not decoded.
 //   GLONASS  none: there is no GLONASS ephemeris decoder.
+// Other formats choose their signals themselves (rinex_signals.h) and pass TrackedSignals.
 // Transmission time: t_tx = t_rx - pr / c - dt_sv(t_tx) (two passes). The receiver position
 // for elevation, azimuth and the atmosphere is the caller's estimate when given, else the
 // builder's own single point solution of this epoch's pseudoranges without atmospheric terms
@@ -43,6 +45,21 @@ struct PseudorangeBuilderOptions {
   double max_position_age_s = 60.0;
 };
 
+// Which broadcast group delay the user of a signal subtracts from the satellite clock
+// (BroadcastEphemeris::group_delay_1 / _2), or none when the signal is the clock's reference.
+enum class GroupDelayTerm { None, First, Second };
+
+// One satellite's chosen signal, in whatever format it arrived.
+struct TrackedSignal {
+  GnssSystem system = GnssSystem::GPS;
+  int prn = 0;
+  double pseudorange_m = 0;
+  double cn0_dbhz = 0;
+  double doppler_hz = 0;
+  double frequency_hz = 0;  // carrier, for the ionosphere's 1/f^2 (0: unknown)
+  GroupDelayTerm group_delay = GroupDelayTerm::None;
+};
+
 // What the builder did with the signals of the epochs it was given.
 struct PseudorangeBuildSummary {
   int epochs = 0;
@@ -61,6 +78,13 @@ class PseudorangeBuilder {
   PseudorangeEpoch build(const RawxEpoch& rawx, const EphemerisStore& ephemerides,
                          const IonosphereCoefficients& ionosphere,
                          const std::optional<Vec3>& receiver_position = std::nullopt);
+  // The same for signals already chosen (one per satellite) at receiver time t_rx.
+  PseudorangeEpoch build(GpsNanos t_rx, const std::vector<TrackedSignal>& signals, const EphemerisStore& ephemerides,
+                         const IonosphereCoefficients& ionosphere,
+                         const std::optional<Vec3>& receiver_position = std::nullopt);
+
+  // Counts one signal or satellite left out by the caller's own choice, under `reason`.
+  void skip(const std::string& reason) { ++summary_.skipped[reason]; }
 
   const PseudorangeBuildSummary& summary() const { return summary_; }
   const PseudorangeBuilderOptions& options() const { return options_; }
@@ -70,8 +94,8 @@ class PseudorangeBuilder {
     SatelliteObservation obs;
     double frequency_hz = 0;
   };
-  std::optional<Candidate> candidateFor(const RawxMeasurement& m, GnssSystem system, GpsNanos t_rx,
-                                        const EphemerisStore& ephemerides);
+  std::vector<TrackedSignal> chooseRawxSignals(const RawxEpoch& rawx);
+  std::optional<Candidate> candidateFor(const TrackedSignal& s, GpsNanos t_rx, const EphemerisStore& ephemerides);
   std::optional<Vec3> ownPosition(const std::vector<Candidate>& candidates, GpsNanos t);
 
   PseudorangeBuilderOptions options_;

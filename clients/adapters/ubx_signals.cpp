@@ -12,7 +12,7 @@ struct SignalEntry {
   double frequency;  // Hz; 0 for GLONASS FDMA (computed from freq_id)
 };
 
-constexpr double kL2 = 1227.60e6, kL5 = 1176.45e6, kE5b = 1207.14e6, kE6 = 1278.75e6, kB3 = 1268.52e6;
+constexpr double kL2 = 1227.60e6, kL5 = 1176.45e6, kE5b = 1207.14e6, kE6 = 1278.75e6;
 
 constexpr SignalEntry kSignals[] = {
     {0, 0, "L1C/A", kFrequencyL1}, {0, 3, "L2 CL", kL2},       {0, 4, "L2 CM", kL2},
@@ -22,9 +22,9 @@ constexpr SignalEntry kSignals[] = {
     {2, 4, "E5 aQ", kL5},          {2, 5, "E5 bI", kE5b},        {2, 6, "E5 bQ", kE5b},
     {2, 8, "E6 B", kE6},           {2, 9, "E6 C", kE6},          {2, 10, "E6 A", kE6},
     {3, 0, "B1I D1", kFrequencyB1I}, {3, 1, "B1I D2", kFrequencyB1I}, {3, 2, "B2I D1", kE5b},
-    {3, 3, "B2I D2", kE5b},        {3, 4, "B3I D1", kB3},        {3, 5, "B1 Cp", kFrequencyL1},
+    {3, 3, "B2I D2", kE5b},        {3, 4, "B3I D1", kFrequencyB3I},        {3, 5, "B1 Cp", kFrequencyL1},
     {3, 6, "B1 Cd", kFrequencyL1}, {3, 7, "B2 ap", kL5},         {3, 8, "B2 ad", kL5},
-    {3, 10, "B3I D2", kB3},
+    {3, 10, "B3I D2", kFrequencyB3I},
     {5, 0, "L1C/A", kFrequencyL1}, {5, 1, "L1S", kFrequencyL1},  {5, 4, "L2 CM", kL2},
     {5, 5, "L2 CL", kL2},          {5, 8, "L5 I", kL5},          {5, 9, "L5 Q", kL5},
     {6, 0, "L1 OF", 0},            {6, 2, "L2 OF", 0},

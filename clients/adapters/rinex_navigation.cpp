@@ -1,0 +1,252 @@
+#include "clients/adapters/rinex_navigation.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include "clients/adapters/rinex_fields.h"
+#include "clients/adapters/rinex_header.h"
+#include "solver/gnss/gnss_ephemeris_time.h"
+#include "solver/log/line_source.h"
+
+namespace canyon {
+namespace {
+
+constexpr std::size_t kMaxLineBytes = 1024;
+constexpr int kKeplerOrbitLines = 7;  // broadcast orbit lines after the first of GPS, Galileo, BeiDou
+
+struct RecordLines {
+  int first_line = 0;
+  std::vector<std::string> lines;  // the record's first line and its continuation lines
+};
+
+// The value at (line, slot) of a record: slot 0..3 of each line are the four 19-character
+// fields starting at column 4 (the first line's slot 0 is the epoch).
+class RecordFields {
+ public:
+  explicit RecordFields(const RecordLines& r) : r_(r) {}
+  std::optional<double> get(int line, int slot, const char* name, std::string* why) const {
+    if (line >= static_cast<int>(r_.lines.size())) {
+      if (why) *why = fmt::format("{}: the record ends after {} lines (cut short?)", name, r_.lines.size());
+      return std::nullopt;
+    }
+    std::string reason;
+    const auto v = parseRinexNumber(rinexField(r_.lines[line], 4 + 19 * slot, 19), &reason);
+    if (!v && why) *why = fmt::format("{} (line {} of the record): {}", name, line + 1, reason);
+    return v;
+  }
+  // Spare or optional fields: the value, or `fallback` when blank or absent.
+  double optional(int line, int slot, double fallback) const {
+    if (line >= static_cast<int>(r_.lines.size())) return fallback;
+    return parseRinexNumber(rinexField(r_.lines[line], 4 + 19 * slot, 19), nullptr).value_or(fallback);
+  }
+
+ private:
+  const RecordLines& r_;
+};
+
+class NavigationReader {
+ public:
+  NavigationReader(std::istream& in, std::string source) : lines_(in, kMaxLineBytes), source_(std::move(source)) {}
+
+  RinexNavigation read() {
+    if (!readHeader()) return std::move(out_);
+    std::optional<RecordLines> record;
+    while (true) {
+      const auto status = lines_.next();
+      if (status == LineSource::Status::End) break;
+      if (status == LineSource::Status::TooLong) {
+        error(lines_.lineNumber(), fmt::format("line longer than {} bytes: skipped", kMaxLineBytes));
+        continue;
+      }
+      const std::string_view line = lines_.line();
+      if (rinexField(line, 0, 80).empty()) continue;
+      if (line[0] != ' ') {
+        if (record) handleRecord(*record);
+        record = RecordLines{lines_.lineNumber(), {std::string(line)}};
+      } else if (record) {
+        record->lines.emplace_back(line);
+      } else {
+        error(lines_.lineNumber(), "continuation line without a record before it: skipped");
+      }
+    }
+    if (record) handleRecord(*record);
+    if (lines_.readFailed()) error(lines_.lineNumber(), "reading the file failed");
+    return std::move(out_);
+  }
+
+ private:
+  bool readHeader() {
+    const auto version =
+        readRinexHeader(lines_, 'N', source_, &out_.issues, [this](std::string_view line, std::string_view label) {
+          if (label == "IONOSPHERIC CORR") readIonosphere(line);
+        });
+    if (version) out_.version = version->version;
+    return version.has_value();
+  }
+
+  void readIonosphere(std::string_view line) {
+    const std::string_view kind = rinexField(line, 0, 4);
+    if (kind != "GPSA" && kind != "GPSB" && kind != "BDSA" && kind != "BDSB") return;  // GAL: NeQuick, not used
+    std::array<double, 4> v{};
+    for (int i = 0; i < 4; ++i) {
+      std::string why;
+      const auto x = parseRinexNumber(rinexField(line, 5 + 12 * i, 12), &why);
+      if (!x) {
+        error(lines_.lineNumber(),
+              fmt::format("IONOSPHERIC CORR {} coefficient {}: {}; the line is not used", kind, i, why));
+        return;
+      }
+      v[i] = *x;
+    }
+    const bool alpha = kind[3] == 'A';
+    auto& partial = kind[0] == 'G' ? gps_ : beidou_;
+    (alpha ? partial.alpha : partial.beta) = v;
+    (alpha ? partial.has_alpha : partial.has_beta) = true;
+    if (partial.has_alpha && partial.has_beta) {
+      (kind[0] == 'G' ? out_.ionosphere.gps : out_.ionosphere.beidou) =
+          KlobucharCoefficients{partial.alpha, partial.beta};
+    }
+  }
+
+  void handleRecord(const RecordLines& r) {
+    const std::string_view first = r.lines.front();
+    const auto system = systemFromLetter(first[0]);
+    std::string why;
+    const auto prn = parseRinexInt(rinexField(first, 1, 2), &why);
+    if (!prn || *prn < 1 || *prn > 63) {
+      error(r.first_line, fmt::format("satellite '{}' is not a system letter and a number 1..63: record dropped",
+                                      rinexField(first, 0, 3)));
+      return;
+    }
+    if (!system || *system == GnssSystem::GLONASS) {
+      ++out_.skipped[fmt::format("{} navigation records: not used (no {} orbit model)", first[0],
+                                 system ? "GLONASS" : "such")];
+      return;
+    }
+    if (auto e = ephemeris(r, *system, *prn, &why)) {
+      out_.ephemerides.push_back(*e);
+    } else if (!why.empty()) {
+      error(r.first_line, fmt::format("{}{:02d}: {}: record dropped", first[0], *prn, why));
+    }
+  }
+
+  // The ephemeris of a Keplerian record; nullopt with *why (empty when the record is passed over).
+  std::optional<BroadcastEphemeris> ephemeris(const RecordLines& r, GnssSystem system, int prn, std::string* why) {
+    const RecordFields f(r);
+    if (static_cast<int>(r.lines.size()) < kKeplerOrbitLines + 1) {
+      *why = fmt::format("{} lines where 8 were expected (file cut short?)", r.lines.size());
+      return std::nullopt;
+    }
+    const auto toc_calendar = parseRinexCalendar(r.lines.front(), 4, 2, why);
+    if (!toc_calendar) return std::nullopt;
+    BroadcastEphemeris e;
+    e.system = system;
+    e.prn = prn;
+    struct Field {
+      double* target;
+      int line, slot;
+      const char* name;
+    };
+    double iode = 0, toe_sow = 0, health = 0, iodc = -1, data_sources = 0;
+    const Field required[] = {
+        {&e.af0, 0, 1, "clock bias"},
+        {&e.af1, 0, 2, "clock drift"},
+        {&e.af2, 0, 3, "clock drift rate"},
+        {&iode, 1, 0, "issue of data"},
+        {&e.crs, 1, 1, "Crs"},
+        {&e.delta_n, 1, 2, "delta n"},
+        {&e.m0, 1, 3, "M0"},
+        {&e.cuc, 2, 0, "Cuc"},
+        {&e.e, 2, 1, "eccentricity"},
+        {&e.cus, 2, 2, "Cus"},
+        {&e.sqrt_a, 2, 3, "sqrt(A)"},
+        {&toe_sow, 3, 0, "toe"},
+        {&e.cic, 3, 1, "Cic"},
+        {&e.omega0, 3, 2, "OMEGA0"},
+        {&e.cis, 3, 3, "Cis"},
+        {&e.i0, 4, 0, "i0"},
+        {&e.crc, 4, 1, "Crc"},
+        {&e.omega, 4, 2, "omega"},
+        {&e.omega_dot, 4, 3, "OMEGA DOT"},
+        {&e.idot, 5, 0, "IDOT"},
+        {&health, 6, 1, "health"},
+        {&e.group_delay_1, 6, 2, "group delay"},
+    };
+    for (const Field& field : required) {
+      const auto v = f.get(field.line, field.slot, field.name, why);
+      if (!v) return std::nullopt;
+      *field.target = *v;
+    }
+    if (!(e.sqrt_a > 0) || !(e.e >= 0 && e.e < 1) || toe_sow < 0 || toe_sow >= 604800) {
+      *why = fmt::format("orbit out of range (sqrt(A) {}, e {}, toe {} s of week)", e.sqrt_a, e.e, toe_sow);
+      return std::nullopt;
+    }
+    e.toe_sow = toe_sow;
+    e.iode = static_cast<int>(iode);
+    e.health = static_cast<int>(health);
+    GpsNanos toc = *gpsTimeFromGpstCalendar(*toc_calendar);
+    switch (system) {
+      case GnssSystem::GPS: {
+        const auto v = f.get(6, 3, "IODC", why);
+        if (!v) return std::nullopt;
+        iodc = *v;
+        break;
+      }
+      case GnssSystem::Galileo: {
+        // Slot 2 is BGD(E5a,E1), slot 3 BGD(E5b,E1): canyon's group_delay_1 is the E1/E5b one.
+        const auto e5b = f.get(6, 3, "BGD E5b/E1", why);
+        if (!e5b) return std::nullopt;
+        e.group_delay_2 = e.group_delay_1;
+        e.group_delay_1 = *e5b;
+        data_sources = f.optional(5, 1, 0);
+        const int sources = static_cast<int>(data_sources);
+        if ((sources & 0x5) == 0 && (sources & 0x2) != 0) {
+          why->clear();
+          ++out_.skipped["Galileo F/NAV records: not used (their clock is for E5a; I/NAV's serves E1)"];
+          return std::nullopt;
+        }
+        e.health &= 0x7;  // E1-B data validity and signal health (the signal canyon uses)
+        break;
+      }
+      case GnssSystem::BeiDou: {
+        const auto tgd2 = f.get(6, 3, "TGD2", why);
+        if (!tgd2) return std::nullopt;
+        e.group_delay_2 = *tgd2;
+        iodc = f.optional(7, 1, -1);
+        toc -= kBeidouMinusGpsNanos;  // the epoch is in BDT
+        break;
+      }
+      case GnssSystem::GLONASS: break;
+    }
+    e.iodc = static_cast<int>(iodc);
+    e.toc = toc;
+    e.toe =
+        system == GnssSystem::BeiDou ? nearestGpsTimeWithBeidouSow(toc, toe_sow) : nearestGpsTimeWithTow(toc, toe_sow);
+    return e;
+  }
+
+  void error(int line, std::string reason) {
+    out_.issues.push_back(LogIssue{source_, line, IssueSeverity::Error, std::move(reason)});
+  }
+
+  struct PartialKlobuchar {
+    std::array<double, 4> alpha{}, beta{};
+    bool has_alpha = false, has_beta = false;
+  };
+
+  LineSource lines_;
+  std::string source_;
+  RinexNavigation out_;
+  PartialKlobuchar gps_, beidou_;
+};
+
+}  // namespace
+
+RinexNavigation readRinexNavigation(std::istream& in, const std::string& source_name) {
+  return NavigationReader(in, source_name).read();
+}
+
+}  // namespace canyon

@@ -178,6 +178,7 @@ TEST(RinexObservationTest, ReadsValuesByCodeAndEpochTimes) {
   EXPECT_EQ(g.prn, 10);
   EXPECT_DOUBLE_EQ(g.values.at("C1C"), 20576396.770);
   EXPECT_DOUBLE_EQ(g.values.at("D1C"), 1064.326);
+  EXPECT_DOUBLE_EQ(g.values.at("L1C"), 108129693.934);  // the loss-of-lock and strength digits are not part of it
   EXPECT_DOUBLE_EQ(g.values.at("S1C"), 51.0);
   EXPECT_DOUBLE_EQ(epochs[0].satellites[1].values.at("C6I"), 22000000.250);
   EXPECT_EQ(epochs[0].satellites[1].values.count("C2I"), 1u);

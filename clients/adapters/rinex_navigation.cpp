@@ -122,8 +122,8 @@ class NavigationReader {
       return;
     }
     if (!system || *system == GnssSystem::GLONASS) {
-      ++out_.skipped[fmt::format("{} navigation records: not used (no {} orbit model)", first[0],
-                                 system ? "GLONASS" : "such")];
+      ++out_.skipped[system ? "GLONASS navigation records: not used (no GLONASS orbit integrator)"
+                            : fmt::format("{} navigation records: constellation not estimated", first[0])];
       return;
     }
     if (auto e = ephemeris(r, *system, *prn, &why)) {

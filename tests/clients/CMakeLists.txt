@@ -12,8 +12,9 @@ if(TARGET canyon_wire AND TARGET canyon_ctl AND TARGET canyon_record)
     CANYON_CTL_EXE="$<TARGET_FILE:canyon-ctl>"
     CANYON_RECORD_EXE="$<TARGET_FILE:canyon-record>"
     CANYON_CLIENT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
-  # The end-to-end test runs only with the programs it needs; otherwise it skips and says why.
-  foreach(program canyon-server canyon-replay canyon-sim)
+  # The end-to-end test (and the canyon-rinex2log one) run only with the programs they need;
+  # otherwise they skip and say why.
+  foreach(program canyon-server canyon-replay canyon-sim canyon-rinex2log)
     if(TARGET ${program})
       string(TOUPPER ${program} macro)
       string(REPLACE "-" "_" macro ${macro})

@@ -35,9 +35,9 @@ function(canyon_fuzz_target name)
   file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${name}.seeds CONTENT "$<JOIN:${FT_SEEDS};${regressions},\n>\n")
 endfunction()
 
-# Generated binary seeds (UBX frames, wire samples): written at build time, never checked in.
+# Generated seeds (UBX frames, wire samples, RINEX files): written at build time, never checked in.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(kind ubx_decoder wire_samples)
+foreach(kind ubx_decoder wire_samples rinex_reader)
   add_custom_command(OUTPUT ${CANYON_FUZZ_SEED_DIR}/${kind}/.stamp
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${kind} ${CANYON_FUZZ_SEED_DIR}/${kind}
     COMMAND ${CMAKE_COMMAND} -E touch ${CANYON_FUZZ_SEED_DIR}/${kind}/.stamp
@@ -45,13 +45,15 @@ foreach(kind ubx_decoder wire_samples)
     COMMENT "fuzz seeds: ${kind}")
 endforeach()
 add_custom_target(canyon-fuzz-seeds ALL DEPENDS ${CANYON_FUZZ_SEED_DIR}/ubx_decoder/.stamp
-                                                ${CANYON_FUZZ_SEED_DIR}/wire_samples/.stamp)
+                                                ${CANYON_FUZZ_SEED_DIR}/wire_samples/.stamp
+                                                ${CANYON_FUZZ_SEED_DIR}/rinex_reader/.stamp)
 if(CANYON_FUZZ)
   add_custom_target(canyon-fuzzers DEPENDS canyon-fuzz-seeds)
 endif()
 
 canyon_fuzz_target(log_reader LIBRARIES canyon::log SEEDS ${CANYON_SOURCE_DIR}/tests/data/bad_logs)
 canyon_fuzz_target(ubx_decoder LIBRARIES canyon_adapters SEEDS ${CANYON_FUZZ_SEED_DIR}/ubx_decoder)
+canyon_fuzz_target(rinex_reader LIBRARIES canyon_adapters SEEDS ${CANYON_FUZZ_SEED_DIR}/rinex_reader)
 canyon_fuzz_target(estimator_config LIBRARIES canyon::solver SEEDS ${CANYON_SOURCE_DIR}/config/canyon.yaml)
 canyon_fuzz_target(scenario_config LIBRARIES canyon_sim SEEDS ${CANYON_SOURCE_DIR}/config/scenarios)
 canyon_fuzz_target(wire_samples LIBRARIES canyon_record canyon_wire_conversions SEEDS ${CANYON_FUZZ_SEED_DIR}/wire_samples)

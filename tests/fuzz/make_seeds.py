@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Writes the generated seed inputs of the fuzz targets that take binary input.
 
-usage: make_seeds.py ubx_decoder|wire_samples OUT_DIR
+usage: make_seeds.py ubx_decoder|wire_samples|rinex_reader OUT_DIR
 
 ubx_decoder: well-formed UBX frames (NAV-PVT, RXM-RAWX with GPS and GLONASS measurements,
 RXM-SFRBX words, an unknown message, a frame with a bad checksum, a cut frame), alone and
 concatenated, so the fuzzer starts past the checksum. wire_samples: one input per sample type
-(the first byte picks it), the rest pseudo-random with a fixed seed.
+(the first byte picks it), the rest pseudo-random with a fixed seed. rinex_reader: a RINEX 3.04
+navigation file (GPS, Galileo, BeiDou and GLONASS records), a NUL, and an observation file, whole
+and with the breaks the readers report (cut record, wrong version, bad number, miscounted epoch).
 """
 import os
 import random
@@ -70,10 +72,55 @@ def wire_seeds():
     return {n: bytes([k]) + bytes(rnd.getrandbits(8) for _ in range(600)) for k, n in enumerate(names)}
 
 
+def rinex_line(content, label):
+    return f"{content:<60}{label:<20}\n"
+
+
+def rinex_seeds():
+    nav = (rinex_line("     3.04           N: GNSS NAV DATA    M: Mixed", "RINEX VERSION / TYPE")
+           + rinex_line("GPSA   1.1176E-08  7.4506E-09 -5.9605E-08 -5.9605E-08", "IONOSPHERIC CORR")
+           + rinex_line("GPSB   9.0112E+04  1.6384E+04 -1.9661E+05 -6.5536E+04", "IONOSPHERIC CORR")
+           + rinex_line("", "END OF HEADER"))
+    orbit = [(83, -16.78, 4.7e-9, 2.73), (-8.9e-7, 8.6e-3, 5.6e-6, 5153.64), (410400, 1.1e-8, 2.24, -1.6e-7),
+             (0.9657, 271.7, -2.06, -7.96e-9), (9.7e-11, 1, 2381, 0), (2, 0, 9.3e-9, 83), (408756, 4, 0, 0)]
+
+    def record(sat):
+        text = f"{sat} 2025 08 28 18 00 00{-3.4e-4:19.12E}{1.3e-11:19.12E}{0.0:19.12E}\n"
+        return text + "".join("    " + "".join(f"{v:19.12E}" for v in line) + "\n" for line in orbit)
+
+    glonass = "R05 2025 08 28 17 45 00" + f"{1e-5:19.12E}" * 3 + "\n" + ("    " + f"{1.0:19.12E}" * 4 + "\n") * 3
+    nav_body = nav + record("G10") + record("E07") + record("C21") + glonass
+    obs = (rinex_line("     3.04           OBSERVATION DATA    M: Mixed", "RINEX VERSION / TYPE")
+           + rinex_line("G    4 C1C L1C D1C S1C", "SYS / # / OBS TYPES")
+           + rinex_line("E    2 C1C S1C", "SYS / # / OBS TYPES")
+           + rinex_line("C    2 C2I C6I", "SYS / # / OBS TYPES")
+           + rinex_line("  2025    08    28    17    30   39.7480000     GPS", "TIME OF FIRST OBS")
+           + rinex_line("", "END OF HEADER"))
+    sats = ("G10  20576396.770   108129693.9341       1064.326          51.000\n"
+            "E07  23205808.406          48.000\n"
+            "C21  21000000.125  22000000.250\n")
+
+    def epoch(seconds, count, flag=0):
+        return f"> 2025 08 28 17 30 {seconds:>10}  {flag}{count:3d}\n"
+
+    obs_body = obs + epoch("39.7480000", 3) + sats + epoch("39.9980000", 3) + sats
+    seeds = {
+        "whole": nav_body + "\0" + obs_body,
+        "cut_record": nav_body[:-120] + "\0" + obs_body[:-40],
+        "wrong_version": nav_body.replace("3.04", "2.11", 1) + "\0" + obs_body.replace("3.04", "4.01", 1),
+        "bad_number": nav_body.replace("5.153640000000E+03", "5.15364.000000E+03") + "\0"
+                      + obs_body.replace("20576396.770", "2057x396.770"),
+        "miscounted": nav_body + "\0" + obs + epoch("39.7480000", 5) + sats + epoch("40.0000000", 2, 4) + "x\ny\n"
+                      + epoch("39.0000000", 1) + sats,
+    }
+    return {name: text.encode() for name, text in seeds.items()}
+
+
 def main():
-    if len(sys.argv) != 3 or sys.argv[1] not in ("ubx_decoder", "wire_samples"):
+    kinds = {"ubx_decoder": ubx_seeds, "wire_samples": wire_seeds, "rinex_reader": rinex_seeds}
+    if len(sys.argv) != 3 or sys.argv[1] not in kinds:
         sys.exit(__doc__)
-    seeds = ubx_seeds() if sys.argv[1] == "ubx_decoder" else wire_seeds()
+    seeds = kinds[sys.argv[1]]()
     os.makedirs(sys.argv[2], exist_ok=True)
     for name, data in seeds.items():
         with open(os.path.join(sys.argv[2], name), "wb") as f:

@@ -4,7 +4,9 @@
 
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <optional>
+#include <utility>
 
 #include "clients/adapters/rinex_fields.h"
 #include "clients/adapters/rinex_header.h"
@@ -47,6 +49,18 @@ class RecordFields {
   const RecordLines& r_;
 };
 
+// Issue of data, health and flag fields are whole numbers in a double field: a value outside
+// [-1, 1e6] (far beyond every system's range) cannot be one and would not fit an int.
+bool wholeNumbersFit(std::initializer_list<std::pair<double, const char*>> fields, std::string* why) {
+  for (const auto& [v, name] : fields) {
+    if (!(v >= -1 && v <= 1e6)) {
+      *why = fmt::format("{} {} is not a plausible whole number", name, v);
+      return false;
+    }
+  }
+  return true;
+}
+
 class NavigationReader {
  public:
   NavigationReader(std::istream& in, std::string source) : lines_(in, kMaxLineBytes), source_(std::move(source)) {}
@@ -62,7 +76,7 @@ class NavigationReader {
         continue;
       }
       const std::string_view line = lines_.line();
-      if (rinexField(line, 0, 80).empty()) continue;
+      if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;
       if (line[0] != ' ') {
         if (record) handleRecord(*record);
         record = RecordLines{lines_.lineNumber(), {std::string(line)}};
@@ -184,6 +198,7 @@ class NavigationReader {
       *why = fmt::format("orbit out of range (sqrt(A) {}, e {}, toe {} s of week)", e.sqrt_a, e.e, toe_sow);
       return std::nullopt;
     }
+    if (!wholeNumbersFit({{iode, "issue of data"}, {health, "health"}}, why)) return std::nullopt;
     e.toe_sow = toe_sow;
     e.iode = static_cast<int>(iode);
     e.health = static_cast<int>(health);
@@ -202,6 +217,7 @@ class NavigationReader {
         e.group_delay_2 = e.group_delay_1;
         e.group_delay_1 = *e5b;
         data_sources = f.optional(5, 1, 0);
+        if (!wholeNumbersFit({{data_sources, "data sources"}}, why)) return std::nullopt;
         const int sources = static_cast<int>(data_sources);
         if ((sources & 0x5) == 0 && (sources & 0x2) != 0) {
           why->clear();
@@ -221,6 +237,7 @@ class NavigationReader {
       }
       case GnssSystem::GLONASS: break;
     }
+    if (!wholeNumbersFit({{iodc, "IODC / AODC"}}, why)) return std::nullopt;
     e.iodc = static_cast<int>(iodc);
     e.toc = toc;
     e.toe =

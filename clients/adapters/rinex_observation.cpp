@@ -213,7 +213,7 @@ void RinexObservationReader::readSatellite(std::string_view line, RinexEpoch& ep
                               id, line[0]));
     return;
   }
-  if (line.size() > 3 + kFieldWidth * types->second.size()) {
+  if (!rinexField(line, 3 + kFieldWidth * types->second.size(), std::string_view::npos).empty()) {
     error(number, fmt::format("satellite {}: more values than the {} types of the header: satellite dropped", id,
                               types->second.size()));
     return;

@@ -109,6 +109,17 @@ TEST(RinexNavigationTest, BadNumberDropsOnlyItsRecord) {
   EXPECT_EQ(nav.ephemerides[0].prn, 23);
 }
 
+TEST(RinexNavigationTest, WholeNumberFieldsOutOfRangeDropTheRecord) {
+  std::string bad = keplerRecord("G10", "2025 08 28 18 00 00");
+  const std::size_t at = bad.find('\n') + 1 + 4;  // IODE, line 2 of the record
+  bad.replace(at, 19, " 8.300000000000E+41");
+  const auto nav = readNav(navHeader() + bad + keplerRecord("G23", "2025 08 28 18 00 00"));
+  ASSERT_EQ(nav.issues.size(), 1u) << issuesText(nav.issues);
+  EXPECT_NE(nav.issues[0].reason.find("issue of data"), std::string::npos) << nav.issues[0].reason;
+  ASSERT_EQ(nav.ephemerides.size(), 1u);
+  EXPECT_EQ(nav.ephemerides[0].prn, 23);
+}
+
 TEST(RinexNavigationTest, RecordCutByTheEndIsReported) {
   std::string cut = keplerRecord("G23", "2025 08 28 18 00 00");
   cut.resize(cut.find("    ", cut.find('\n') + 1 + 3 * 81));
@@ -189,6 +200,22 @@ TEST(RinexObservationTest, BeidouTimeIsFourteenSecondsBehindGps) {
   const auto epochs = readAll(obsHeader("BDT") + epochLine("39.7480000", 1) + kC21, &issues);
   ASSERT_EQ(epochs.size(), 1u);
   EXPECT_EQ(epochs[0].time, *gpsTimeFromGpstCalendar({2025, 8, 28, 17, 30, 39.748}) + 14 * kNanosPerSecond);
+}
+
+TEST(RinexObservationTest, TrailingBlanksAreNoValuesButAnExtraValueDropsTheSatellite) {
+  std::vector<LogIssue> issues;
+  const std::string padded = kC21.substr(0, kC21.size() - 1) + std::string(40, ' ') + "\n";
+  const std::string extra = kC21.substr(0, kC21.size() - 1) + "  23000000.500\n";
+  const auto epochs = readAll(obsHeader() + epochLine("39.7480000", 2) + padded + kG10 + epochLine("39.9980000", 2) +
+                                  extra + kG10,
+                              &issues);
+  ASSERT_EQ(issues.size(), 1u) << issuesText(issues);
+  EXPECT_EQ(issues[0].line, 11);
+  EXPECT_NE(issues[0].reason.find("more values"), std::string::npos) << issues[0].reason;
+  ASSERT_EQ(epochs.size(), 2u);
+  EXPECT_EQ(epochs[0].satellites.size(), 2u);
+  ASSERT_EQ(epochs[1].satellites.size(), 1u);
+  EXPECT_EQ(epochs[1].satellites[0].prn, 10);
 }
 
 TEST(RinexObservationTest, BadValueDropsOnlyThatValue) {

@@ -39,6 +39,8 @@ GroupDelayTerm ubxGroupDelayTerm(GnssSystem system, std::uint8_t sig_id) {
   return GroupDelayTerm::None;
 }
 
+constexpr double kMaxPseudorangeM = 1e9;
+
 int preferenceRank(const std::vector<int>& preference, std::uint8_t sig_id) {
   const auto it = std::find(preference.begin(), preference.end(), static_cast<int>(sig_id));
   return it == preference.end() ? -1 : static_cast<int>(it - preference.begin());
@@ -160,6 +162,12 @@ PseudorangeEpoch PseudorangeBuilder::build(GpsNanos t_rx, const std::vector<Trac
   ++summary_.epochs;
   std::vector<Candidate> candidates;
   for (const TrackedSignal& signal : signals) {
+    // GNSS pseudoranges are 2e7 to 4e7 m; far beyond, the value is garbage and would overflow
+    // the transmission time.
+    if (!(signal.pseudorange_m > 0 && signal.pseudorange_m < kMaxPseudorangeM)) {
+      ++summary_.skipped["pseudorange outside (0, 1e9) m"];
+      continue;
+    }
     if (signal.cn0_dbhz < options_.min_cn0_dbhz) {
       ++summary_.skipped["C/N0 below the minimum"];
       continue;

@@ -194,8 +194,14 @@ class NavigationReader {
       if (!v) return std::nullopt;
       *field.target = *v;
     }
-    if (!(e.sqrt_a > 0) || !(e.e >= 0 && e.e < 1) || toe_sow < 0 || toe_sow >= 604800) {
+    // Far wider than any broadcast range (sqrt(A) of a GEO is 6493 m^0.5, |af0| below 2 ms): beyond,
+    // the clock and the transmission time it corrects would overflow.
+    if (!(e.sqrt_a > 0 && e.sqrt_a < 1e5) || !(e.e >= 0 && e.e < 1) || toe_sow < 0 || toe_sow >= 604800) {
       *why = fmt::format("orbit out of range (sqrt(A) {}, e {}, toe {} s of week)", e.sqrt_a, e.e, toe_sow);
+      return std::nullopt;
+    }
+    if (!(std::abs(e.af0) <= 1 && std::abs(e.af1) <= 1e-3 && std::abs(e.af2) <= 1e-3)) {
+      *why = fmt::format("clock out of range (af0 {} s, af1 {}, af2 {})", e.af0, e.af1, e.af2);
       return std::nullopt;
     }
     if (!wholeNumbersFit({{iode, "issue of data"}, {health, "health"}}, why)) return std::nullopt;

@@ -120,6 +120,15 @@ TEST(RinexNavigationTest, WholeNumberFieldsOutOfRangeDropTheRecord) {
   EXPECT_EQ(nav.ephemerides[0].prn, 23);
 }
 
+TEST(RinexNavigationTest, OrbitAndClockFarOutOfRangeDropTheRecord) {
+  std::string bad = keplerRecord("G10", "2025 08 28 18 00 00");
+  bad.replace(4 + 19, 19, " 3.000000000000E+22");  // af0
+  const auto nav = readNav(navHeader() + bad + keplerRecord("G23", "2025 08 28 18 00 00"));
+  ASSERT_EQ(nav.issues.size(), 1u) << issuesText(nav.issues);
+  EXPECT_NE(nav.issues[0].reason.find("clock out of range"), std::string::npos) << nav.issues[0].reason;
+  ASSERT_EQ(nav.ephemerides.size(), 1u);
+}
+
 TEST(RinexNavigationTest, RecordCutByTheEndIsReported) {
   std::string cut = keplerRecord("G23", "2025 08 28 18 00 00");
   cut.resize(cut.find("    ", cut.find('\n') + 1 + 3 * 81));
@@ -286,6 +295,15 @@ TEST(RinexObservationTest, BadHeadersAreRefusedWithTheReason) {
   EXPECT_FALSE(ok);
   ASSERT_EQ(issues.size(), 1u);
   EXPECT_NE(issues[0].reason.find("END OF HEADER"), std::string::npos) << issues[0].reason;
+}
+
+TEST(RinexConversionTest, PseudorangesFarOutOfRangeAreLeftOut) {
+  PseudorangeBuilder builder;
+  TrackedSignal huge;
+  huge.pseudorange_m = 2.99e22;
+  const auto epoch = builder.build(0, {huge}, EphemerisStore{}, IonosphereCoefficients{});
+  EXPECT_TRUE(epoch.observations.empty());
+  EXPECT_EQ(builder.summary().skipped.count("pseudorange outside (0, 1e9) m"), 1u);
 }
 
 TEST(RinexSignalsTest, ChoosesTheUbxPathsSignalsWithTheirGroupDelays) {

@@ -38,6 +38,13 @@ gnss:
 
 imu:
   max_gap_s: 0.1              # a longer stretch without IMU samples falls back to constant velocity
+  noise:                      # raw IMU for the strapdown INS; defaults: a consumer MEMS IMU
+    velocity_random_walk: 0.1   # m/s/sqrt(h), accelerometer white noise (~170 ug/sqrt(Hz))
+    angle_random_walk: 0.3      # deg/sqrt(h), gyro white noise (0.005 deg/s/sqrt(Hz))
+    accel_bias_instability: 0.1 # mg
+    gyro_bias_instability: 10   # deg/h
+    bias_correlation_s: 300     # s, time over which a bias wanders by its instability (random walk)
+  vehicle_noise: {}           # per vehicle id, the keys of imu.noise that differ: {car1: {angle_random_walk: 0.1}}
 
 smoother:
   window: batch               # seconds, or batch (unbounded)

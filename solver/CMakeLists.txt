@@ -25,7 +25,7 @@ canyon_solver_library(canyon_gnss canyon::gnss *.cpp gnss/*.cpp)
 target_link_libraries(canyon_gnss PUBLIC Eigen3::Eigen fmt::fmt PRIVATE canyon::geographiclib)
 
 canyon_solver_library(canyon_solver canyon::solver
-  core/*.cpp factors/*.cpp sparse/*.cpp incremental/*.cpp estimation/*.cpp)
+  ins/*.cpp core/*.cpp factors/*.cpp sparse/*.cpp incremental/*.cpp estimation/*.cpp)
 target_link_libraries(canyon_solver
   PUBLIC canyon_gnss Eigen3::Eigen fmt::fmt yaml-cpp
   PRIVATE canyon::spqr canyon::cholmod canyon::suitesparseconfig)

@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   start_tow.option = app.add_option("--start-tow", start_tow.value, "GPS time of week of the start, s (start_time_of_week_s)");
   bool no_imu = false, open_sky = false, no_nlos = false, no_multipath = false, no_fixes = false;
   app.add_flag("--no-imu", no_imu, "No IMU samples (imu.enabled = false)");
+  bool raw_imu = false;
+  app.add_flag("--raw-imu", raw_imu, "Raw IMU only: specific force and angular rate, no AHRS attitude (imu.orientation = false)");
   app.add_flag("--open-sky", open_sky, "No buildings: every signal is line of sight (city.buildings = false)");
   app.add_flag("--no-nlos", no_nlos, "Blocked signals are never received (signal.nlos = false)");
   app.add_flag("--no-multipath", no_multipath, "No multipath component (signal.multipath = false)");
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
     start_week.applyTo(options.start_gps_week);
     start_tow.applyTo(options.start_time_of_week_s);
     if (no_imu) options.imu.enabled = false;
+    if (raw_imu) options.imu.orientation = false;
     if (open_sky) options.city.buildings = false;
     if (no_nlos) options.signal.nlos = false;
     if (no_multipath) options.signal.multipath = false;

@@ -194,6 +194,8 @@ void validateImu(const ScenarioOptions& o) {
   requireNonNegative("imu.gyro_noise_density_dps", i.gyro_noise_density_dps);
   requireNonNegative("imu.gyro_bias_sigma_dps", i.gyro_bias_sigma_dps);
   requireNonNegative("imu.gyro_bias_random_walk_dps", i.gyro_bias_random_walk_dps);
+  requireRange("imu.accel_scale_factor_sigma_ppm", i.accel_scale_factor_sigma_ppm, 0, 1e5);
+  requireRange("imu.gyro_scale_factor_sigma_ppm", i.gyro_scale_factor_sigma_ppm, 0, 1e5);
   requireRange("imu.attitude_roll_pitch_sigma_deg", i.attitude_roll_pitch_sigma_deg, 0, 30);
   requireRange("imu.attitude_yaw_sigma_deg", i.attitude_yaw_sigma_deg, 0, 90);
   requireRange("imu.attitude_correlation_s", i.attitude_correlation_s, 0, 86400);

@@ -112,6 +112,8 @@ struct ImuOptions {
   double gyro_noise_density_dps = 0.03;       // deg/s/sqrt(Hz)
   double gyro_bias_sigma_dps = 0.1;           // turn-on bias per axis, deg/s
   double gyro_bias_random_walk_dps = 1e-3;    // deg/s/sqrt(s)
+  double accel_scale_factor_sigma_ppm = 0;    // per-axis scale-factor error ~ N(0, sigma^2), fixed per run
+  double gyro_scale_factor_sigma_ppm = 0;
   double attitude_roll_pitch_sigma_deg = 0.2; // AHRS attitude error, slowly varying
   double attitude_yaw_sigma_deg = 1.0;
   double attitude_correlation_s = 60;

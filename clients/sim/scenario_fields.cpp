@@ -156,6 +156,8 @@ std::vector<ScenarioField> scenarioFields(ScenarioOptions& o) {
       {"imu.gyro_noise_density_dps", &i.gyro_noise_density_dps},
       {"imu.gyro_bias_sigma_dps", &i.gyro_bias_sigma_dps},
       {"imu.gyro_bias_random_walk_dps", &i.gyro_bias_random_walk_dps},
+      {"imu.accel_scale_factor_sigma_ppm", &i.accel_scale_factor_sigma_ppm},
+      {"imu.gyro_scale_factor_sigma_ppm", &i.gyro_scale_factor_sigma_ppm},
       {"imu.attitude_roll_pitch_sigma_deg", &i.attitude_roll_pitch_sigma_deg},
       {"imu.attitude_yaw_sigma_deg", &i.attitude_yaw_sigma_deg},
       {"imu.attitude_correlation_s", &i.attitude_correlation_s},

@@ -53,7 +53,8 @@ std::vector<ImuSample> simulateImu(const ScenarioOptions& o, const World& world,
                                    std::vector<EpochTruth>& epoch_truth) {
   std::vector<ImuSample> out;
   if (!o.imu.enabled) return out;
-  sim::ImuModel imu(o.imu, sim::makeStream(o.seed, sim::RandomStream::Imu));
+  sim::ImuModel imu(o.imu, sim::makeStream(o.seed, sim::RandomStream::Imu),
+                    sim::makeStream(o.seed, sim::RandomStream::ImuScaleFactor));
   const GpsNanos period = fromSeconds(1.0 / o.imu.rate_hz);
   const int n = sampleCount(o.drive.duration_s, period);
   out.reserve(n);
@@ -65,10 +66,14 @@ std::vector<ImuSample> simulateImu(const ScenarioOptions& o, const World& world,
     const sim::VehicleState state = drive.at(t);
     const Vec3 position = world.origin_ecef + world.origin_to_ecef * state.position;
     const Mat3 body_to_origin = state.attitude.toRotationMatrix();
-    // Specific force: what the accelerometer feels, a - g, in the body frame.
+    // Specific force: what the accelerometer feels in the body frame. The trajectory is Earth-fixed
+    // (a, v relative to the Earth), and in the rotating frame a = f - 2 w_ie x v + g, with g the
+    // normal gravity (gravitation plus centrifugal): f = a + 2 w_ie x v - g.
+    const Vec3 earth_rate_origin = world.origin_to_ecef.transpose() * earth_rate_ecef;
     const Vec3 gravity_origin = world.origin_to_ecef.transpose() * normalGravityEcef(position);
-    const Vec3 specific_force = body_to_origin.transpose() * (state.acceleration - gravity_origin);
-    const Vec3 earth_rate_body = body_to_origin.transpose() * world.origin_to_ecef.transpose() * earth_rate_ecef;
+    const Vec3 coriolis_origin = 2 * earth_rate_origin.cross(state.velocity);
+    const Vec3 specific_force = body_to_origin.transpose() * (state.acceleration + coriolis_origin - gravity_origin);
+    const Vec3 earth_rate_body = body_to_origin.transpose() * earth_rate_origin;
     const Vec3 angular_rate = drive.angularRate(t) + earth_rate_body;
     // The AHRS reports the attitude relative to the local ENU frame where the car is.
     const Mat3 local_from_origin = enuToEcefRotation(position).transpose() * world.origin_to_ecef;

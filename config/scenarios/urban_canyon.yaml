@@ -97,13 +97,15 @@ clock:
 imu:
   enabled: true
   rate_hz: 100
-  orientation: true            # AHRS quaternion (body -> local ENU) with every sample
+  orientation: true            # AHRS quaternion (body -> local ENU) with every sample; false: raw IMU only
   accel_noise_density: 0.0008  # m/s^2/sqrt(Hz), i.e. 0.008 m/s^2 per sample at 100 Hz
   accel_bias_sigma_mps2: 0.03  # turn-on bias per axis (about 3 mg)
   accel_bias_random_walk: 0.0002  # m/s^2/sqrt(s)
   gyro_noise_density_dps: 0.03 # deg/s/sqrt(Hz)
   gyro_bias_sigma_dps: 0.1
   gyro_bias_random_walk_dps: 0.001  # deg/s/sqrt(s)
+  accel_scale_factor_sigma_ppm: 0  # per-axis scale-factor error, fixed per run (raw IMU studies)
+  gyro_scale_factor_sigma_ppm: 0
   attitude_roll_pitch_sigma_deg: 0.2
   attitude_yaw_sigma_deg: 1
   attitude_correlation_s: 60

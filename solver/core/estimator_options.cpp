@@ -90,7 +90,21 @@ void readLoss(Section& parent, const std::string& key, RobustLoss& loss, const s
   s.number("scale", loss.scale, 1.0, true);
 }
 
+// The keys of one IMU's noise (ins/imu_noise.h), each positive, in a datasheet's units.
+void readImuNoise(Section& s, ins::ImuNoise& noise) {
+  s.number("velocity_random_walk", noise.velocity_random_walk, 1.0, true);
+  s.number("angle_random_walk", noise.angle_random_walk, 1.0, true);
+  s.number("accel_bias_instability", noise.accel_bias_instability, 1.0, true);
+  s.number("gyro_bias_instability", noise.gyro_bias_instability, 1.0, true);
+  s.number("bias_correlation_s", noise.bias_correlation_s, 1.0, true);
+}
+
 }  // namespace
+
+const ins::ImuNoise& EstimatorOptions::imuNoiseFor(const std::string& vehicle) const {
+  const auto it = vehicle_imu_noise.find(vehicle);
+  return it == vehicle_imu_noise.end() ? imu_noise : it->second;
+}
 
 EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
@@ -141,6 +155,23 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
   {
     Section s(top.child("imu"), "imu.", source);
     s.number("max_gap_s", o.imu.max_gap_s, 1.0, true);
+    {
+      Section noise(s.child("noise"), "imu.noise.", source);
+      readImuNoise(noise, o.imu_noise);
+    }
+    // Per vehicle: the keys given override imu.noise for that vehicle id.
+    const YAML::Node vehicles = s.child("vehicle_noise");
+    if (vehicles.IsDefined() && !vehicles.IsNull()) {
+      if (!vehicles.IsMap()) s.fail("imu.vehicle_noise", "must be a map of vehicle id to noise keys");
+      for (const auto& kv : vehicles) {
+        const std::string id = kv.first.as<std::string>();
+        if (id.empty()) s.fail("imu.vehicle_noise", "a vehicle id must not be empty");
+        ins::ImuNoise noise = o.imu_noise;
+        Section v(kv.second, "imu.vehicle_noise." + id + ".", source);
+        readImuNoise(v, noise);
+        o.vehicle_imu_noise[id] = noise;
+      }
+    }
   }
   {
     Section s(top.child("smoother"), "smoother.", source);

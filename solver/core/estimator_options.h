@@ -3,11 +3,13 @@
 // (24), (29)). Process noise is given per sqrt(second): at the paper's 1 Hz the per-epoch sigmas
 // equal the paper's. The YAML keys are the field names (see config/canyon.yaml).
 #include <limits>
+#include <map>
 #include <string>
 
 #include "solver/core/imu_integration.h"
 #include "solver/core/robust_loss.h"
 #include "solver/gnss/weighting.h"
+#include "solver/ins/imu_noise.h"
 #include "solver/window.h"
 
 namespace canyon {
@@ -73,6 +75,10 @@ struct EstimatorOptions {
   GnssNoise gnss;
   ImuIntegrationOptions imu;
   bool use_imu = true;               // false: constant-velocity motion model only
+  // Raw-IMU noise for the strapdown INS (imu.noise), and per vehicle id (imu.vehicle_noise).
+  ins::ImuNoise imu_noise;
+  std::map<std::string, ins::ImuNoise> vehicle_imu_noise;
+  const ins::ImuNoise& imuNoiseFor(const std::string& vehicle) const;
   SmootherOptions smoother;
   double retention_s = 600.0;        // s of marginalised history kept so the window can grow back
 };

@@ -4,6 +4,8 @@
 #include <Eigen/LU>
 #include <stdexcept>
 
+#include "solver/core/state_manifold.h"
+
 namespace canyon {
 
 Factor::Factor(std::vector<StateKey> keys, MatX sqrt_information)
@@ -46,28 +48,7 @@ MatX sqrtInformationFromSigmas(const VecX& sigmas) {
 }
 
 std::vector<MatX> numericalJacobians(const Factor& f, const std::vector<const VecX*>& states, double step) {
-  std::vector<VecX> copies;
-  for (const VecX* s : states) copies.push_back(*s);
-  std::vector<const VecX*> ptrs;
-  for (const VecX& c : copies) ptrs.push_back(&c);
-  std::vector<MatX> out;
-  VecX plus, minus;
-  for (size_t k = 0; k < copies.size(); ++k) {
-    MatX j(f.residualDimension(), copies[k].size());
-    for (int i = 0; i < copies[k].size(); ++i) {
-      const double x0 = copies[k][i];
-      // An absolute floor keeps the step well above the rounding of ECEF-sized neighbours (~1e-9 m).
-      const double h = step * std::max(100.0, std::abs(x0));
-      copies[k][i] = x0 + h;
-      f.evaluate(ptrs, plus, nullptr);
-      copies[k][i] = x0 - h;
-      f.evaluate(ptrs, minus, nullptr);
-      copies[k][i] = x0;
-      j.col(i) = (plus - minus) / (2 * h);
-    }
-    out.push_back(j);
-  }
-  return out;
+  return numericalJacobians(f, states, std::vector<StateManifold>(states.size()), step);
 }
 
 }  // namespace canyon

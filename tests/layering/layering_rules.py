@@ -19,6 +19,7 @@ FOLDER_LAYER = {
     "idl/conversions": "conversions",    # wire samples <-> solver types
     "solver": "gnss",                    # time, measurements, geodesy, refusals
     "solver/gnss": "gnss",               # the GNSS models
+    "solver/ins": "ins",                 # SO(3), strapdown mechanisation, preintegration, alignment
     "solver/core": "vocabulary",         # factor, robust loss, state layout, smoother, options
     "solver/factors": "factors",
     "solver/sparse": "sparse",
@@ -35,18 +36,19 @@ CLIENT_PROGRAMS = ["ctl", "eval", "offline", "record", "replay", "sim", "ubx2log
 for program in CLIENT_PROGRAMS:
     FOLDER_LAYER["clients/" + program] = "client " + program
 
-SOLVER = ["gnss", "vocabulary", "factors", "sparse", "incremental", "estimators", "log", "evaluation"]
+SOLVER = ["gnss", "ins", "vocabulary", "factors", "sparse", "incremental", "estimators", "log", "evaluation"]
 ALLOWED = {
     "contract": ["dds"],
     "conversions": ["contract", "dds", "gnss", "log"],
     "gnss": [],
-    "vocabulary": ["gnss"],
-    "factors": ["vocabulary", "gnss"],
-    "sparse": ["vocabulary", "gnss"],
-    "incremental": ["factors", "vocabulary", "gnss"],
-    "estimators": ["incremental", "sparse", "factors", "vocabulary", "gnss"],
+    "ins": ["gnss"],
+    "vocabulary": ["ins", "gnss"],
+    "factors": ["vocabulary", "ins", "gnss"],
+    "sparse": ["vocabulary", "ins", "gnss"],
+    "incremental": ["factors", "vocabulary", "ins", "gnss"],
+    "estimators": ["incremental", "sparse", "factors", "vocabulary", "ins", "gnss"],
     "log": ["gnss"],
-    "evaluation": ["log", "estimators", "incremental", "sparse", "factors", "vocabulary", "gnss"],
+    "evaluation": ["log", "estimators", "incremental", "sparse", "factors", "vocabulary", "ins", "gnss"],
     "server": ["conversions", "contract", "dds"] + SOLVER,
     "client library": ["client library", "conversions", "contract", "dds"] + SOLVER,
 }

@@ -10,16 +10,13 @@
 #include "clients/sim/simulator.h"
 #include "clients/sim/speed_profile.h"
 #include "clients/sim/street_route.h"
+#include "sim_imu_support.h"
 
 namespace canyon {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 
-sim::Drive driveOf(const ScenarioOptions& o) {
-  std::mt19937_64 rng = sim::makeStream(o.seed, sim::RandomStream::Drive);
-  return sim::Drive(o.drive, o.city, sim::StreetGrid(o.city.grid_bearing_deg * kDeg, o.city.block_length_m), rng);
-}
+using test::driveOf;
 
 TEST(SimSpeedProfile, ASpeedChangeReachesItsTargetWithThePeakAccelerationAndCoversItsDistance) {
   sim::SpeedProfile p;

@@ -5,49 +5,18 @@
 #include <cmath>
 #include <map>
 
-#include "clients/sim/drive.h"
-#include "clients/sim/random_streams.h"
-#include "clients/sim/simulator.h"
 #include "solver/geodesy.h"
+#include "sim_imu_support.h"
 
 namespace canyon {
 namespace {
 
 constexpr double kDeg = M_PI / 180;
 
-// A run whose IMU is perfect: no noise, no bias, exact attitude.
-ScenarioOptions perfectImu(double duration_s) {
-  ScenarioOptions o;
-  o.drive.duration_s = duration_s;
-  o.position_fixes = false;
-  ImuOptions& i = o.imu;
-  i.accel_noise_density = i.accel_bias_sigma_mps2 = i.accel_bias_random_walk = 0;
-  i.gyro_noise_density_dps = i.gyro_bias_sigma_dps = i.gyro_bias_random_walk_dps = 0;
-  i.attitude_roll_pitch_sigma_deg = i.attitude_yaw_sigma_deg = 0;
-  return o;
-}
-
-std::vector<ImuSample> imuOf(const SimulatedLog& log) {
-  std::vector<ImuSample> out;
-  for (const LogRecord& r : log.records) {
-    if (const auto* s = std::get_if<ImuSample>(&r)) out.push_back(*s);
-  }
-  return out;
-}
-
-std::map<GpsNanos, GroundTruth> truthOf(const SimulatedLog& log) {
-  std::map<GpsNanos, GroundTruth> out;
-  for (const LogRecord& r : log.records) {
-    if (const auto* t = std::get_if<GroundTruth>(&r)) out[t->time] = *t;
-  }
-  return out;
-}
-
-// The drive simulate() builds for these options (same streams, same planner).
-sim::Drive driveOf(const ScenarioOptions& o) {
-  std::mt19937_64 rng = sim::makeStream(o.seed, sim::RandomStream::Drive);
-  return sim::Drive(o.drive, o.city, sim::StreetGrid(o.city.grid_bearing_deg * kDeg, o.city.block_length_m), rng);
-}
+using test::driveOf;
+using test::imuOf;
+using test::perfectImu;
+using test::truthOf;
 
 TEST(SimImu, AtRestTheAccelerometerMeasuresMinusGravity) {
   const SimulatedLog log = simulate(perfectImu(20));
@@ -91,9 +60,13 @@ TEST(SimImu, OnAStraightStreetAtConstantSpeedTheHorizontalSpecificForceVanishes)
     const sim::VehicleState v = drive.at(secondsBetween(start, s.time));
     if (v.curvature != 0 || v.along_track_acceleration != 0 || v.speed < 3) continue;
     ++cruising;
+    // Without acceleration only gravity and the Coriolis term 2 w_ie x v remain (up to 2.2e-3
+    // m/s^2 at 15 m/s): the local frame is within 1e-4 rad of the origin's, far below 1e-5 here.
+    const Vec3 earth_rate = enuToEcefRotation(log.origin_ecef).transpose() * Vec3(0, 0, kEarthRotationRate);
+    const Vec3 coriolis = 2 * earth_rate.cross(v.velocity);
     const Vec3 local = *s.orientation * s.specific_force;
-    EXPECT_LT(local.head<2>().norm(), 1e-5);
-    EXPECT_NEAR(local.z(), 9.7877, 2e-3);
+    EXPECT_LT((local.head<2>() - coriolis.head<2>()).norm(), 1e-5);
+    EXPECT_NEAR(local.z() - coriolis.z(), 9.7877, 2e-3);
   }
   EXPECT_GT(cruising, 500);
 }
@@ -124,16 +97,19 @@ TEST(SimImu, IntegratingSpecificForceWithOrientationAndGravityReproducesTheTruth
   const auto truth = truthOf(log);
   Vec3 p = truth.begin()->second.position;
   Vec3 v = truth.begin()->second.velocity;
-  auto acceleration = [&](const ImuSample& s, const Vec3& at) -> Vec3 {
-    return enuToEcefRotation(at) * (*s.orientation * s.specific_force) + normalGravityEcef(at);
+  // Relative to the Earth: a = f - 2 w_ie x v + g.
+  const Vec3 earth_rate(0, 0, kEarthRotationRate);
+  auto acceleration = [&](const ImuSample& s, const Vec3& at, const Vec3& velocity) -> Vec3 {
+    return enuToEcefRotation(at) * (*s.orientation * s.specific_force) + normalGravityEcef(at) -
+           2 * earth_rate.cross(velocity);
   };
-  Vec3 a = acceleration(imu.front(), p);
+  Vec3 a = acceleration(imu.front(), p, v);
   double worst_velocity = 0, worst_position = 0;
   for (std::size_t i = 1; i < imu.size(); ++i) {
     const double dt = secondsBetween(imu[i - 1].time, imu[i].time);
     // Predict the position for the new sample's gravity and frame, then integrate (trapezoid).
     const Vec3 p_guess = p + v * dt;
-    const Vec3 a_next = acceleration(imu[i], p_guess);
+    const Vec3 a_next = acceleration(imu[i], p_guess, v + a * dt);
     const Vec3 v_next = v + 0.5 * (a + a_next) * dt;
     p += 0.5 * (v + v_next) * dt;
     v = v_next;
@@ -198,6 +174,36 @@ TEST(SimImu, EpochTruthCarriesTheBiasOfTheSampleAtThatTime) {
   }
   // The accelerometer bias walks: it is not the same at the first and the last epoch.
   EXPECT_NE(noisy_log.epoch_truth.front().accel_bias, noisy_log.epoch_truth.back().accel_bias);
+}
+
+TEST(SimImu, ScaleFactorErrorsScaleTheTrueValuesAndLeaveTheOtherDrawsAlone) {
+  ScenarioOptions scaled = perfectImu(30);
+  scaled.imu.accel_scale_factor_sigma_ppm = 1000;
+  scaled.imu.gyro_scale_factor_sigma_ppm = 2000;
+  scaled.imu.accel_noise_density = 8e-4;  // noise on: its draws must be the same with and without scale
+  ScenarioOptions unscaled = scaled;
+  unscaled.imu.accel_scale_factor_sigma_ppm = unscaled.imu.gyro_scale_factor_sigma_ppm = 0;
+  ScenarioOptions clean = perfectImu(30);
+  const auto truth = imuOf(simulate(clean)), with_scale = imuOf(simulate(scaled)), without = imuOf(simulate(unscaled));
+  ASSERT_EQ(truth.size(), with_scale.size());
+  // s per axis from one sample with a large true value, then every sample must follow it.
+  const std::size_t probe = truth.size() / 2;
+  Vec3 accel_scale, gyro_scale;
+  for (int k = 0; k < 3; ++k) {
+    accel_scale[k] = (with_scale[probe].specific_force[k] - without[probe].specific_force[k]) / truth[probe].specific_force[k];
+  }
+  const Vec3 rate = truth[probe].angular_rate;
+  for (int k = 0; k < 3; ++k) gyro_scale[k] = (with_scale[probe].angular_rate[k] - without[probe].angular_rate[k]) / rate[k];
+  EXPECT_GT(accel_scale.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(accel_scale.cwiseAbs().maxCoeff(), 5e-3);  // five sigmas
+  EXPECT_GT(gyro_scale.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(gyro_scale.cwiseAbs().maxCoeff(), 1e-2);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Vec3 expected_force = without[i].specific_force + accel_scale.cwiseProduct(truth[i].specific_force);
+    const Vec3 expected_rate = without[i].angular_rate + gyro_scale.cwiseProduct(truth[i].angular_rate);
+    EXPECT_LT((with_scale[i].specific_force - expected_force).norm(), 1e-9);
+    EXPECT_LT((with_scale[i].angular_rate - expected_rate).norm(), 1e-12);
+  }
 }
 
 TEST(SimImu, NoiseHasTheConfiguredDensity) {

@@ -1,0 +1,38 @@
+#pragma once
+// How an update moves one state. Until the INS, every state was Euclidean and the smoothers update
+// with x += dx; a rotation block (3 entries holding a rotation vector, ins/so3.h) instead moves on
+// SO(3): phi (+) d = Log(Exp(phi) Exp(d)). The tangent has the dimension of the stored vector, so
+// Jacobians, normal equations and marginals keep their sizes; only the update and the difference
+// of two states change. The default manifold is Euclidean and does exactly x += dx, so a smoother
+// that calls retract() for every state behaves as before on the Euclidean states.
+#include <vector>
+
+#include "solver/core/factor.h"
+
+namespace canyon {
+
+class StateManifold {
+ public:
+  StateManifold() = default;  // Euclidean
+  // Rotation vectors at these offsets (each three entries); the rest Euclidean.
+  static StateManifold withRotationsAt(std::vector<int> offsets);
+
+  bool euclidean() const { return rotation_offsets_.empty(); }
+  const std::vector<int>& rotationOffsets() const { return rotation_offsets_; }
+
+  // x (+) dx. Throws std::invalid_argument when a rotation block does not fit in x or dx.
+  void retract(VecX& x, const VecX& dx) const;
+  // The d with x (+) d = y (for rotations with |d| < pi).
+  VecX localCoordinates(const VecX& x, const VecX& y) const;
+
+ private:
+  void check(const VecX& x, const VecX& dx) const;
+  std::vector<int> rotation_offsets_;
+};
+
+// Central-difference Jacobians of a factor's error with respect to the tangent of each state
+// (perturbed by retraction), for tests. manifolds has one entry per key.
+std::vector<MatX> numericalJacobians(const Factor& f, const std::vector<const VecX*>& states,
+                                     const std::vector<StateManifold>& manifolds, double step = 1e-6);
+
+}  // namespace canyon

@@ -45,6 +45,19 @@ TEST(StaticAlignment, RecoversTiltAndGyroBiasFromTheStandstill) {
   EXPECT_LT((a.gyro_bias - true_bias).cwiseAbs().maxCoeff(), 7e-4);
 }
 
+TEST(StaticAlignment, WithoutNoiseTheGyroBiasIsExactOnceTheEarthRateIsTakenOut) {
+  // The Earth's rate (7.3e-5 rad/s) is below the noise bound above; without noise nothing hides it.
+  ScenarioOptions o = test::rawImu(20);
+  o.imu.gyro_bias_sigma_dps = 0.1;
+  const SimulatedRun run(o);
+  const ins::NavState truth = run.state(0);
+  const auto result = ins::alignStatic(between(run, 0, o.drive.initial_rest_s), truth.position, headingOf(truth));
+  ASSERT_TRUE(result.alignment) << result.refusal->reason;
+  EXPECT_LT((result.alignment->gyro_bias - run.log.epoch_truth.front().gyro_bias).norm(), 1e-9);
+  // Tilt: normal gravity above the ellipsoid is not exactly along its normal (~1e-8 rad at 10 m).
+  EXPECT_LT(ins::logMap(truth.attitude.transpose() * result.alignment->attitude).norm(), 1e-7);
+}
+
 TEST(StaticAlignment, RollAndPitchFollowTheirDefinition) {
   for (double roll : {-0.2, 0.0, 0.1}) {
     for (double pitch : {-0.15, 0.05}) {

@@ -79,8 +79,8 @@ void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     if (!s.estimator) continue;
-    std::string why;
-    if (!s.estimator->addImu(imu.sample, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
+    const auto refusal = s.estimator->addImu(imu.sample);
+    if (refusal && !refused) refused = fmt::format("{}: {}", estimatorName(kind), refusal->reason);
   }
   if (refused) {
     step.imu_rejections.push_back({imu.seq, imu.sample.time, {RefusalCode::RejectedByModel, *refused}});

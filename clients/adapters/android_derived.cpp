@@ -97,15 +97,15 @@ class CsvReader {
   CsvReader(std::string path, AndroidReadSummary& summary, int max_problems)
       : path_(std::move(path)), summary_(summary), max_problems_(max_problems) {}
 
-  // Opens the file and reads the header; false with *why set on failure.
-  bool open(std::string* why) {
+  // Opens the file and reads the header; refused when it cannot.
+  std::optional<Refusal> open() {
     in_.open(path_);
-    if (!in_) return failOpen(why, "cannot open the file");
+    if (!in_) return refusal("cannot open the file");
     std::string line;
-    if (!std::getline(in_, line)) return failOpen(why, "the file is empty (no header line)");
+    if (!std::getline(in_, line)) return refusal("the file is empty (no header line)");
     line_number_ = 1;
     header_.emplace(line);
-    return true;
+    return std::nullopt;
   }
   const Header& header() const { return *header_; }
 
@@ -140,10 +140,7 @@ class CsvReader {
   int lineNumber() const { return line_number_; }
 
  private:
-  bool failOpen(std::string* why, const char* reason) {
-    if (why) *why = fmt::format("{}: {}", path_, reason);
-    return false;
-  }
+  Refusal refusal(const char* reason) const { return Refusal{RefusalCode::InvalidValue, fmt::format("{}: {}", path_, reason)}; }
   std::string path_;
   AndroidReadSummary& summary_;
   int max_problems_;
@@ -152,11 +149,6 @@ class CsvReader {
   std::vector<std::string> cells_;  // backing store of the current row's fields
   int line_number_ = 0;
 };
-
-bool failWith(std::string* why, std::string reason) {
-  if (why) *why = std::move(reason);
-  return false;
-}
 
 // ---- GNSS measurements ------------------------------------------------------------------------
 
@@ -343,30 +335,26 @@ const TruthFormat kTruth2022{"UnixTimeMillis", "LatitudeDegrees", "LongitudeDegr
 
 }  // namespace
 
-std::optional<AndroidGnssData> readAndroidGnss(const std::string& path, const AndroidDerivedOptions& options,
-                                               std::string* why) {
-  if (!(options.max_travel_time_s > 0)) {
-    failWith(why, fmt::format("{}: max_travel_time_s {} must be positive", path, options.max_travel_time_s));
-    return std::nullopt;
-  }
+OrRefusal<AndroidGnssData> readAndroidGnss(const std::string& path, const AndroidDerivedOptions& options) {
+  if (!(options.max_travel_time_s > 0))
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("{}: max_travel_time_s {} must be positive", path, options.max_travel_time_s)};
   AndroidGnssData data;
   CsvReader reader(path, data.summary, options.max_problem_messages);
-  if (!reader.open(why)) return std::nullopt;
+  if (auto refused = reader.open()) return std::move(*refused);
 
   const Header& header = reader.header();
   const Format* format = nullptr;
   if (header.has("millisSinceGpsEpoch") && header.has("rawPrM")) format = &kDerived2021;
   if (header.has("utcTimeMillis") && header.has("RawPseudorangeMeters")) format = &kDeviceGnss;
-  if (!format) {
-    failWith(why, fmt::format("{}:1: header is neither a GSDC 2021 _derived.csv (millisSinceGpsEpoch, rawPrM, ...) "
-                              "nor a device_gnss.csv (utcTimeMillis, RawPseudorangeMeters, ...)", path));
-    return std::nullopt;
-  }
+  if (!format)
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("{}:1: header is neither a GSDC 2021 _derived.csv (millisSinceGpsEpoch, rawPrM, ...) "
+                               "nor a device_gnss.csv (utcTimeMillis, RawPseudorangeMeters, ...)", path)};
   const auto missing = header.missing(requiredColumns(*format));
-  if (!missing.empty()) {
-    failWith(why, fmt::format("{}:1: {} header lacks column(s) {}", path, format->name, fmt::join(missing, ", ")));
-    return std::nullopt;
-  }
+  if (!missing.empty())
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("{}:1: {} header lacks column(s) {}", path, format->name, fmt::join(missing, ", "))};
 
   std::map<GpsNanos, std::vector<Candidate>> by_time;
   while (auto row = reader.next()) {
@@ -390,26 +378,23 @@ std::optional<AndroidGnssData> readAndroidGnss(const std::string& path, const An
   return data;
 }
 
-std::optional<AndroidGroundTruthData> readAndroidGroundTruth(const std::string& path,
-                                                             const AndroidGroundTruthOptions& options,
-                                                             std::string* why) {
+OrRefusal<AndroidGroundTruthData> readAndroidGroundTruth(const std::string& path,
+                                                         const AndroidGroundTruthOptions& options) {
   AndroidGroundTruthData data;
   CsvReader reader(path, data.summary, options.max_problem_messages);
-  if (!reader.open(why)) return std::nullopt;
+  if (auto refused = reader.open()) return std::move(*refused);
   const Header& header = reader.header();
   const TruthFormat* format = nullptr;
   if (header.has(kTruth2021.time) && header.has(kTruth2021.latitude)) format = &kTruth2021;
   if (header.has(kTruth2022.time) && header.has(kTruth2022.latitude)) format = &kTruth2022;
-  if (!format) {
-    failWith(why, fmt::format("{}:1: header is neither a GSDC 2021 ground truth (millisSinceGpsEpoch, latDeg, ...) "
-                              "nor a 2022+ one (UnixTimeMillis, LatitudeDegrees, ...)", path));
-    return std::nullopt;
-  }
+  if (!format)
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("{}:1: header is neither a GSDC 2021 ground truth (millisSinceGpsEpoch, latDeg, ...) "
+                               "nor a 2022+ one (UnixTimeMillis, LatitudeDegrees, ...)", path)};
   const auto missing = header.missing({format->time, format->latitude, format->longitude, format->height});
-  if (!missing.empty()) {
-    failWith(why, fmt::format("{}:1: ground-truth header lacks column(s) {}", path, fmt::join(missing, ", ")));
-    return std::nullopt;
-  }
+  if (!missing.empty())
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("{}:1: ground-truth header lacks column(s) {}", path, fmt::join(missing, ", "))};
   const bool has_motion = header.has(format->speed) && header.has(format->course);
 
   while (auto row = reader.next()) {

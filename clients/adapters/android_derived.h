@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "solver/measurements.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -62,8 +63,7 @@ struct AndroidGnssData {
 
 // Reads a 2021 _derived.csv or a 2022+ device_gnss.csv into pseudorange epochs.
 // Constellations canyon does not estimate (SBAS, QZSS, IRNSS, unknown) are skipped and counted.
-std::optional<AndroidGnssData> readAndroidGnss(const std::string& path, const AndroidDerivedOptions& options,
-                                               std::string* why = nullptr);
+OrRefusal<AndroidGnssData> readAndroidGnss(const std::string& path, const AndroidDerivedOptions& options);
 
 struct AndroidGroundTruthOptions {
   // Added to the 2021 heightAboveWgs84EllipsoidM: the 2021 reference heights are 61 m too high
@@ -81,8 +81,7 @@ struct AndroidGroundTruthData {
 
 // Reads a 2021 _ground_truth.csv or a 2022+ ground_truth.csv; latitude, longitude and height go
 // to ECEF through solver/geodesy.h.
-std::optional<AndroidGroundTruthData> readAndroidGroundTruth(const std::string& path,
-                                                             const AndroidGroundTruthOptions& options,
-                                                             std::string* why = nullptr);
+OrRefusal<AndroidGroundTruthData> readAndroidGroundTruth(const std::string& path,
+                                                         const AndroidGroundTruthOptions& options);
 
 }  // namespace canyon

@@ -64,11 +64,9 @@ GpsNanos ImuClockFit::timeOf(std::int64_t counter_ms) const {
   return start + fromSeconds(seconds);
 }
 
-std::optional<ImuCsvData> readImuCsv(const std::string& csv_path, const RtklibTimeTag& tag, const ImuCsvOptions& options,
-                                     std::string* why) {
-  auto fail = [&](std::string reason) -> std::optional<ImuCsvData> {
-    if (why) *why = fmt::format("{}: {}", csv_path, reason);
-    return std::nullopt;
+OrRefusal<ImuCsvData> readImuCsv(const std::string& csv_path, const RtklibTimeTag& tag, const ImuCsvOptions& options) {
+  auto fail = [&](std::string reason) -> OrRefusal<ImuCsvData> {
+    return Refusal{RefusalCode::InvalidValue, fmt::format("{}: {}", csv_path, reason)};
   };
   if (tag.records.empty()) return fail("its time-tag file has no records");
   if (!(options.standard_gravity > 0)) return fail("standard_gravity must be positive");

@@ -28,6 +28,7 @@
 
 #include "clients/adapters/rtklib_tag.h"
 #include "solver/measurements.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -70,9 +71,9 @@ struct ImuCsvData {
   ImuCsvSummary summary;
 };
 
-// Fails (nullopt, *why) when the file cannot be read, the tag has no records, or fewer than two
-// lines can be matched with a tag record.
-std::optional<ImuCsvData> readImuCsv(const std::string& csv_path, const RtklibTimeTag& tag,
-                                     const ImuCsvOptions& options = {}, std::string* why = nullptr);
+// Refused (the reason names the file) when the file cannot be read, the tag has no records, or
+// fewer than two lines can be matched with a tag record.
+OrRefusal<ImuCsvData> readImuCsv(const std::string& csv_path, const RtklibTimeTag& tag,
+                                 const ImuCsvOptions& options = {});
 
 }  // namespace canyon

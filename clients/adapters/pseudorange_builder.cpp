@@ -40,12 +40,12 @@ PseudorangeBuilder::PseudorangeBuilder(PseudorangeBuilderOptions options) : opti
 std::optional<PseudorangeBuilder::Candidate> PseudorangeBuilder::candidateFor(const RawxMeasurement& m,
                                                                               GnssSystem system, GpsNanos t_rx,
                                                                               const EphemerisStore& ephemerides) {
-  std::string why;
-  const BroadcastEphemeris* eph = ephemerides.select(system, m.sv_id, t_rx, &why);
-  if (!eph) {
-    ++summary_.skipped[fmt::format("{}: {}", systemName(system), why)];
+  const auto selected = ephemerides.select(system, m.sv_id, t_rx);
+  if (!selected) {
+    ++summary_.skipped[fmt::format("{}: {}", systemName(system), selected.refusal().reason)];
     return std::nullopt;
   }
+  const BroadcastEphemeris* eph = *selected;
   const auto frequency = ubxSignalFrequency(m.gnss_id, m.sig_id, m.freq_id);
   Candidate c;
   c.frequency_hz = frequency.value_or(0.0);

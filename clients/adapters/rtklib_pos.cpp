@@ -121,10 +121,9 @@ std::optional<GpsNanos> parseTime(const std::string& a, const std::string& b, bo
 
 }  // namespace
 
-std::optional<RtklibPosData> readRtklibPos(const std::string& path, const RtklibPosOptions& options, std::string* why) {
-  auto fail = [&](std::string reason) -> std::optional<RtklibPosData> {
-    if (why) *why = std::move(reason);
-    return std::nullopt;
+OrRefusal<RtklibPosData> readRtklibPos(const std::string& path, const RtklibPosOptions& options) {
+  auto fail = [](std::string reason) -> OrRefusal<RtklibPosData> {
+    return Refusal{RefusalCode::InvalidValue, std::move(reason)};
   };
   if (!std::isfinite(options.height_offset_m)) return fail(fmt::format("{}: height offset is not finite", path));
   std::ifstream in(path);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "solver/measurements.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -42,9 +43,8 @@ struct RtklibPosData {
   RtklibPosSummary summary;
 };
 
-// Fails (nullopt, *why = "file[:line]: reason") when the file cannot be read, has no column
-// header, or the header lacks a position, a quality column or a supported time system.
-std::optional<RtklibPosData> readRtklibPos(const std::string& path, const RtklibPosOptions& options = {},
-                                           std::string* why = nullptr);
+// Refused (reason "file[:line]: reason") when the file cannot be read, has no column header, or
+// the header lacks a position, a quality column or a supported time system.
+OrRefusal<RtklibPosData> readRtklibPos(const std::string& path, const RtklibPosOptions& options = {});
 
 }  // namespace canyon

@@ -25,14 +25,12 @@ T readLittle(const std::vector<std::uint8_t>& b, std::size_t offset) {
 
 }  // namespace
 
-std::optional<RtklibTimeTag> parseRtklibTimeTag(const std::vector<std::uint8_t>& bytes, const std::string& source_name,
-                                               TimeTagReadSummary* summary, std::string* why,
-                                               std::size_t max_problem_messages) {
+OrRefusal<RtklibTimeTag> parseRtklibTimeTag(const std::vector<std::uint8_t>& bytes, const std::string& source_name,
+                                            TimeTagReadSummary* summary, std::size_t max_problem_messages) {
   TimeTagReadSummary local;
   TimeTagReadSummary& s = summary ? *summary : local;
-  auto fail = [&](std::string reason) -> std::optional<RtklibTimeTag> {
-    if (why) *why = fmt::format("{}: {}", source_name, reason);
-    return std::nullopt;
+  auto fail = [&](std::string reason) -> OrRefusal<RtklibTimeTag> {
+    return Refusal{RefusalCode::InvalidValue, fmt::format("{}: {}", source_name, reason)};
   };
   auto report = [&](std::string text) {
     if (s.problems.size() < max_problem_messages) s.problems.push_back(std::move(text));
@@ -84,15 +82,12 @@ std::optional<RtklibTimeTag> parseRtklibTimeTag(const std::vector<std::uint8_t>&
   return tag;
 }
 
-std::optional<RtklibTimeTag> readRtklibTimeTag(const std::string& path, TimeTagReadSummary* summary, std::string* why,
-                                              std::size_t max_problem_messages) {
+OrRefusal<RtklibTimeTag> readRtklibTimeTag(const std::string& path, TimeTagReadSummary* summary,
+                                           std::size_t max_problem_messages) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (why) *why = fmt::format("{}: cannot open the file", path);
-    return std::nullopt;
-  }
+  if (!in) return Refusal{RefusalCode::InvalidValue, fmt::format("{}: cannot open the file", path)};
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parseRtklibTimeTag(bytes, path, summary, why, max_problem_messages);
+  return parseRtklibTimeTag(bytes, path, summary, max_problem_messages);
 }
 
 }  // namespace canyon

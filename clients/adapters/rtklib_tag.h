@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/or_refusal.h"
 #include "solver/time.h"
 
 namespace canyon {
@@ -32,16 +33,15 @@ struct TimeTagReadSummary {
   std::vector<std::string> problems;    // "file:record N (offset M): reason", the first max_problem_messages
 };
 
-// Reads a tag file. Fails (nullopt, *why = "file: reason") when it cannot be read, is shorter than
-// the 76-byte preamble, lacks the "TIMETAG" magic, or its start time lies before the GPS epoch.
+// Reads a tag file. Refused (reason "file: reason") when it cannot be read, is shorter than the
+// 76-byte preamble, lacks the "TIMETAG" magic, or its start time lies before the GPS epoch.
 // A trailing partial record and records whose tick or position goes backwards are reported in
 // the summary and dropped.
-std::optional<RtklibTimeTag> readRtklibTimeTag(const std::string& path, TimeTagReadSummary* summary = nullptr,
-                                              std::string* why = nullptr, std::size_t max_problem_messages = 100);
+OrRefusal<RtklibTimeTag> readRtklibTimeTag(const std::string& path, TimeTagReadSummary* summary = nullptr,
+                                           std::size_t max_problem_messages = 100);
 
 // Parses tag-file bytes (the same rules; `source_name` prefixes the messages).
-std::optional<RtklibTimeTag> parseRtklibTimeTag(const std::vector<std::uint8_t>& bytes, const std::string& source_name,
-                                               TimeTagReadSummary* summary = nullptr, std::string* why = nullptr,
-                                               std::size_t max_problem_messages = 100);
+OrRefusal<RtklibTimeTag> parseRtklibTimeTag(const std::vector<std::uint8_t>& bytes, const std::string& source_name,
+                                            TimeTagReadSummary* summary = nullptr, std::size_t max_problem_messages = 100);
 
 }  // namespace canyon

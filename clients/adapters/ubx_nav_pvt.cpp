@@ -15,11 +15,9 @@ constexpr double kDeg = M_PI / 180.0;
 
 }  // namespace
 
-std::optional<NavPvt> parseNavPvt(const std::vector<std::uint8_t>& payload, std::string* why) {
-  if (payload.size() != 92) {
-    if (why) *why = fmt::format("NAV-PVT payload has {} bytes, expected 92", payload.size());
-    return std::nullopt;
-  }
+OrRefusal<NavPvt> parseNavPvt(const std::vector<std::uint8_t>& payload) {
+  if (payload.size() != 92)
+    return Refusal{RefusalCode::InvalidValue, fmt::format("NAV-PVT payload has {} bytes, expected 92", payload.size())};
   const UbxPayloadReader r(payload);
   NavPvt p;
   p.itow_ms = r.u4(0);
@@ -46,18 +44,14 @@ std::optional<NavPvt> parseNavPvt(const std::vector<std::uint8_t>& payload, std:
   p.vertical_accuracy = r.u4(44) * 1e-3;
   p.velocity_ned = Vec3(r.i4(48), r.i4(52), r.i4(56)) * 1e-3;
   p.pdop = r.u2(76) * 0.01;
-  if (p.itow_ms >= 604800000u) {
-    if (why) *why = fmt::format("NAV-PVT iTOW {} ms is not below one week", p.itow_ms);
-    return std::nullopt;
-  }
+  if (p.itow_ms >= 604800000u)
+    return Refusal{RefusalCode::InvalidValue, fmt::format("NAV-PVT iTOW {} ms is not below one week", p.itow_ms)};
   return p;
 }
 
-std::optional<NavDop> parseNavDop(const std::vector<std::uint8_t>& payload, std::string* why) {
-  if (payload.size() != 18) {
-    if (why) *why = fmt::format("NAV-DOP payload has {} bytes, expected 18", payload.size());
-    return std::nullopt;
-  }
+OrRefusal<NavDop> parseNavDop(const std::vector<std::uint8_t>& payload) {
+  if (payload.size() != 18)
+    return Refusal{RefusalCode::InvalidValue, fmt::format("NAV-DOP payload has {} bytes, expected 18", payload.size())};
   const UbxPayloadReader r(payload);
   NavDop d;
   d.itow_ms = r.u4(0);
@@ -71,11 +65,10 @@ std::optional<NavDop> parseNavDop(const std::vector<std::uint8_t>& payload, std:
   return d;
 }
 
-std::optional<PositionFix> navPvtToFix(const NavPvt& pvt, GpsNanos reference, std::optional<double> hdop,
-                                       const NavPvtFixOptions& options, std::string* why) {
-  auto fail = [&](std::string reason) -> std::optional<PositionFix> {
-    if (why) *why = std::move(reason);
-    return std::nullopt;
+OrRefusal<PositionFix> navPvtToFix(const NavPvt& pvt, GpsNanos reference, std::optional<double> hdop,
+                                   const NavPvtFixOptions& options) {
+  auto fail = [](std::string reason) -> OrRefusal<PositionFix> {
+    return Refusal{RefusalCode::RejectedByModel, std::move(reason)};
   };
   if (!pvt.gnss_fix_ok) return fail("NAV-PVT gnssFixOK is not set (no valid fix)");
   const bool accepted = pvt.fix_type == 3 || pvt.fix_type == 4 || (options.accept_2d && pvt.fix_type == 2);

@@ -9,6 +9,7 @@
 
 #include "solver/gnss/gnss_ephemeris_time.h"
 #include "solver/measurements.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -35,26 +36,26 @@ struct NavPvt {
   double pdop = 0;
 };
 
-std::optional<NavPvt> parseNavPvt(const std::vector<std::uint8_t>& payload, std::string* why = nullptr);
+OrRefusal<NavPvt> parseNavPvt(const std::vector<std::uint8_t>& payload);
 
 struct NavDop {
   std::uint32_t itow_ms = 0;
   double gdop = 0, pdop = 0, tdop = 0, vdop = 0, hdop = 0, ndop = 0, edop = 0;
 };
-std::optional<NavDop> parseNavDop(const std::vector<std::uint8_t>& payload, std::string* why = nullptr);
+OrRefusal<NavDop> parseNavDop(const std::vector<std::uint8_t>& payload);
 
 struct NavPvtFixOptions {
   // Fix types accepted: 3D and GNSS + dead reckoning always; 2D fixes (height held) on request.
   bool accept_2d = false;
 };
 
-// The solution as canyon's position fix, or nullopt with *why when the receiver flags it as not
+// The solution as canyon's position fix, or refused when the receiver flags it as not
 // usable (gnssFixOK clear, fix type not accepted), it has no accuracy estimate or its position is
 // out of range. Time: the week of `reference` (the receiver's epoch time) and iTOW. Covariance:
 // east and north standard deviations hAcc, up vAcc (the convention of the common u-blox drivers;
 // u-blox does not define hAcc's statistic), rotated into ECEF. HDOP: `hdop` when a NAV-DOP of the
 // same epoch gave one, else NAV-PVT's pDOP (an upper bound of HDOP, NAV-PVT carries no HDOP).
-std::optional<PositionFix> navPvtToFix(const NavPvt& pvt, GpsNanos reference, std::optional<double> hdop,
-                                       const NavPvtFixOptions& options = {}, std::string* why = nullptr);
+OrRefusal<PositionFix> navPvtToFix(const NavPvt& pvt, GpsNanos reference, std::optional<double> hdop,
+                                   const NavPvtFixOptions& options = {});
 
 }  // namespace canyon

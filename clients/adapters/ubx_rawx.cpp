@@ -13,23 +13,20 @@ namespace {
 constexpr std::size_t kHeader = 16;
 constexpr std::size_t kBlock = 32;
 
-std::optional<RawxEpoch> fail(std::string* why, std::string reason) {
-  if (why) *why = std::move(reason);
-  return std::nullopt;
-}
+OrRefusal<RawxEpoch> fail(std::string reason) { return Refusal{RefusalCode::InvalidValue, std::move(reason)}; }
 
 }  // namespace
 
 GpsNanos RawxEpoch::time() const { return gpsTimeFromWeekTow(week, receiver_tow_s); }
 
-std::optional<RawxEpoch> parseRawx(const std::vector<std::uint8_t>& payload, std::string* why) {
+OrRefusal<RawxEpoch> parseRawx(const std::vector<std::uint8_t>& payload) {
   if (payload.size() < kHeader) {
-    return fail(why, fmt::format("RXM-RAWX payload has {} bytes, fewer than its 16-byte header", payload.size()));
+    return fail(fmt::format("RXM-RAWX payload has {} bytes, fewer than its 16-byte header", payload.size()));
   }
   const UbxPayloadReader r(payload);
   const std::size_t count = r.u1(11);
   if (payload.size() != kHeader + kBlock * count) {
-    return fail(why, fmt::format("RXM-RAWX payload has {} bytes, numMeas {} needs 16 + 32 x {} = {}", payload.size(),
+    return fail(fmt::format("RXM-RAWX payload has {} bytes, numMeas {} needs 16 + 32 x {} = {}", payload.size(),
                                  count, count, kHeader + kBlock * count));
   }
   RawxEpoch e;
@@ -40,9 +37,9 @@ std::optional<RawxEpoch> parseRawx(const std::vector<std::uint8_t>& payload, std
   e.leap_seconds_valid = status & 0x01;
   e.clock_reset = status & 0x02;
   e.version = r.u1(13);
-  if (e.week > 9999) return fail(why, fmt::format("RXM-RAWX week {} is implausible (more than 9999)", e.week));
+  if (e.week > 9999) return fail(fmt::format("RXM-RAWX week {} is implausible (more than 9999)", e.week));
   if (!std::isfinite(e.receiver_tow_s) || e.receiver_tow_s < 0 || e.receiver_tow_s >= 604800.0) {
-    return fail(why, fmt::format("RXM-RAWX rcvTow {} is outside [0, 604800) s", e.receiver_tow_s));
+    return fail(fmt::format("RXM-RAWX rcvTow {} is outside [0, 604800) s", e.receiver_tow_s));
   }
   e.measurements.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -60,7 +57,7 @@ std::optional<RawxEpoch> parseRawx(const std::vector<std::uint8_t>& payload, std
     m.pseudorange_sigma_m = 0.01 * std::ldexp(1.0, r.u1(o + 27) & 0x0F);
     m.tracking_status = r.u1(o + 30);
     if (!std::isfinite(m.pseudorange_m) || !std::isfinite(m.doppler_hz)) {
-      return fail(why, fmt::format("RXM-RAWX measurement {} has a non-finite pseudorange or Doppler", i + 1));
+      return fail(fmt::format("RXM-RAWX measurement {} has a non-finite pseudorange or Doppler", i + 1));
     }
     e.measurements.push_back(m);
   }

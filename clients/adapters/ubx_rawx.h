@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/or_refusal.h"
 #include "solver/time.h"
 
 namespace canyon {
@@ -39,8 +40,8 @@ struct RawxEpoch {
   GpsNanos time() const;      // week and receiver_tow_s as GPS time
 };
 
-// Parses a RAWX payload; nullopt with *why when its length disagrees with numMeas or a value is
+// Parses a RAWX payload; refused when its length disagrees with numMeas or a value is
 // out of range (rcvTow outside [0, 604800), non-finite pseudorange).
-std::optional<RawxEpoch> parseRawx(const std::vector<std::uint8_t>& payload, std::string* why = nullptr);
+OrRefusal<RawxEpoch> parseRawx(const std::vector<std::uint8_t>& payload);
 
 }  // namespace canyon

@@ -92,10 +92,9 @@ void UbxRecordDecoder::handle(const UbxFrame& frame, std::vector<LogRecord>& out
 }
 
 void UbxRecordDecoder::handleRawx(const UbxFrame& frame, std::vector<LogRecord>& out) {
-  std::string why;
-  const auto rawx = parseRawx(frame.payload, &why);
+  const auto rawx = parseRawx(frame.payload);
   if (!rawx) {
-    problem(frame.offset, why);
+    problem(frame.offset, rawx.refusal().reason);
     skip("RXM-RAWX malformed");
     return;
   }
@@ -130,10 +129,9 @@ void UbxRecordDecoder::handleRawx(const UbxFrame& frame, std::vector<LogRecord>&
 }
 
 void UbxRecordDecoder::handleSfrbx(const UbxFrame& frame) {
-  std::string why;
-  const auto m = parseSfrbx(frame.payload, &why);
+  const auto m = parseSfrbx(frame.payload);
   if (!m) {
-    problem(frame.offset, why);
+    problem(frame.offset, m.refusal().reason);
     skip("RXM-SFRBX malformed");
     return;
   }
@@ -180,21 +178,19 @@ void UbxRecordDecoder::useNavResult(const NavMessageResult& r, GnssSystem system
 }
 
 void UbxRecordDecoder::handleNavDop(const UbxFrame& frame) {
-  std::string why;
-  const auto dop = parseNavDop(frame.payload, &why);
+  const auto dop = parseNavDop(frame.payload);
   if (!dop) {
-    problem(frame.offset, why);
+    problem(frame.offset, dop.refusal().reason);
     skip("NAV-DOP malformed");
     return;
   }
-  last_dop_ = dop;
+  last_dop_ = *dop;
 }
 
 void UbxRecordDecoder::handleNavPvt(const UbxFrame& frame, std::vector<LogRecord>& out) {
-  std::string why;
-  const auto pvt = parseNavPvt(frame.payload, &why);
+  const auto pvt = parseNavPvt(frame.payload);
   if (!pvt) {
-    problem(frame.offset, why);
+    problem(frame.offset, pvt.refusal().reason);
     skip("NAV-PVT malformed");
     return;
   }
@@ -210,9 +206,9 @@ void UbxRecordDecoder::handleNavPvt(const UbxFrame& frame, std::vector<LogRecord
   }
   std::optional<double> hdop;
   if (last_dop_ && last_dop_->itow_ms == pvt->itow_ms) hdop = last_dop_->hdop;
-  auto fix = navPvtToFix(*pvt, *reference, hdop, options_.fix, &why);
+  auto fix = navPvtToFix(*pvt, *reference, hdop, options_.fix);
   if (!fix) {
-    skip(why);
+    skip(fix.refusal().reason);
     return;
   }
   if (last_fix_time_ && fix->time <= *last_fix_time_) {

@@ -6,10 +6,9 @@
 
 namespace canyon {
 
-std::optional<SfrbxMessage> parseSfrbx(const std::vector<std::uint8_t>& payload, std::string* why) {
-  auto fail = [&](std::string reason) -> std::optional<SfrbxMessage> {
-    if (why) *why = std::move(reason);
-    return std::nullopt;
+OrRefusal<SfrbxMessage> parseSfrbx(const std::vector<std::uint8_t>& payload) {
+  auto fail = [](std::string reason) -> OrRefusal<SfrbxMessage> {
+    return Refusal{RefusalCode::InvalidValue, std::move(reason)};
   };
   if (payload.size() < 8) return fail(fmt::format("RXM-SFRBX payload has {} bytes, fewer than its 8-byte header", payload.size()));
   const UbxPayloadReader r(payload);

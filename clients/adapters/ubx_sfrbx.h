@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/or_refusal.h"
+
 namespace canyon {
 
 constexpr std::uint8_t kUbxIdSfrbx = 0x13;
@@ -17,7 +19,7 @@ struct SfrbxMessage {
   std::vector<std::uint32_t> words;
 };
 
-// nullopt with *why when the length disagrees with numWords.
-std::optional<SfrbxMessage> parseSfrbx(const std::vector<std::uint8_t>& payload, std::string* why = nullptr);
+// Refused when the length disagrees with numWords.
+OrRefusal<SfrbxMessage> parseSfrbx(const std::vector<std::uint8_t>& payload);
 
 }  // namespace canyon

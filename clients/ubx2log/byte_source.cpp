@@ -25,17 +25,14 @@ std::optional<speed_t> speedOf(int baud) {
   }
 }
 
-bool makeRaw(int fd, int baud, std::string* why) {
+std::optional<Refusal> makeRaw(int fd, int baud) {
   const auto speed = speedOf(baud);
-  if (!speed) {
-    *why = fmt::format("baud rate {} is not one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600", baud);
-    return false;
-  }
+  if (!speed)
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("baud rate {} is not one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600", baud)};
   termios t{};
-  if (tcgetattr(fd, &t) != 0) {
-    *why = fmt::format("cannot read the terminal settings: {}", std::strerror(errno));
-    return false;
-  }
+  if (tcgetattr(fd, &t) != 0)
+    return Refusal{RefusalCode::InvalidValue, fmt::format("cannot read the terminal settings: {}", std::strerror(errno))};
   cfmakeraw(&t);
   t.c_cflag |= CLOCAL | CREAD;
   t.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);
@@ -43,27 +40,24 @@ bool makeRaw(int fd, int baud, std::string* why) {
   t.c_cc[VTIME] = 0;
   cfsetispeed(&t, *speed);
   cfsetospeed(&t, *speed);
-  if (tcsetattr(fd, TCSANOW, &t) != 0) {
-    *why = fmt::format("cannot set the terminal to raw {} baud: {}", baud, std::strerror(errno));
-    return false;
-  }
-  return true;
+  if (tcsetattr(fd, TCSANOW, &t) != 0)
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("cannot set the terminal to raw {} baud: {}", baud, std::strerror(errno))};
+  return std::nullopt;
 }
 
 }  // namespace
 
-std::optional<ByteSource> ByteSource::open(const std::string& path, int baud, std::string* why) {
+OrRefusal<ByteSource> ByteSource::open(const std::string& path, int baud) {
   if (path == "-") return ByteSource(STDIN_FILENO, false, isatty(STDIN_FILENO) == 1);
   const int fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY);
-  if (fd < 0) {
-    *why = fmt::format("{}: cannot open: {}", path, std::strerror(errno));
-    return std::nullopt;
-  }
+  if (fd < 0) return Refusal{RefusalCode::InvalidValue, fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
   const bool terminal = isatty(fd) == 1;
-  if (terminal && !makeRaw(fd, baud, why)) {
-    *why = fmt::format("{}: {}", path, *why);
-    ::close(fd);
-    return std::nullopt;
+  if (terminal) {
+    if (auto refused = makeRaw(fd, baud)) {
+      ::close(fd);
+      return Refusal{refused->code, fmt::format("{}: {}", path, refused->reason)};
+    }
   }
   return ByteSource(fd, true, terminal);
 }
@@ -78,12 +72,11 @@ ByteSource::~ByteSource() {
   if (owned_ && fd_ >= 0) ::close(fd_);
 }
 
-long ByteSource::read(std::uint8_t* buffer, std::size_t size, std::string* why) {
+OrRefusal<long> ByteSource::read(std::uint8_t* buffer, std::size_t size) {
   const ssize_t n = ::read(fd_, buffer, size);
   if (n >= 0) return static_cast<long>(n);
-  if (errno == EINTR) return -1;
-  *why = std::strerror(errno);
-  return -2;
+  if (errno == EINTR) return -1L;
+  return Refusal{RefusalCode::InvalidValue, std::strerror(errno)};
 }
 
 }  // namespace canyon

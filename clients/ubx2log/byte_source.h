@@ -8,20 +8,23 @@
 #include <optional>
 #include <string>
 
+#include "solver/or_refusal.h"
+
 namespace canyon {
 
 class ByteSource {
  public:
   // Opens `path` ("-" is standard input). baud applies only to terminal devices.
-  static std::optional<ByteSource> open(const std::string& path, int baud, std::string* why);
+  // Refused (the reason names the path) when it cannot be opened or set up.
+  static OrRefusal<ByteSource> open(const std::string& path, int baud);
   ByteSource(ByteSource&& other) noexcept;
   ByteSource& operator=(ByteSource&&) = delete;
   ByteSource(const ByteSource&) = delete;
   ~ByteSource();
 
-  // Bytes read (> 0), 0 at the end of the input, -1 when interrupted by a signal; on an error
-  // -2 with *why set.
-  long read(std::uint8_t* buffer, std::size_t size, std::string* why);
+  // Bytes read (> 0), 0 at the end of the input, -1 when interrupted by a signal; refused (the
+  // system's error text) when reading fails.
+  OrRefusal<long> read(std::uint8_t* buffer, std::size_t size);
 
   bool isTerminal() const { return terminal_; }
 

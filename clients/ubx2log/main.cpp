@@ -73,10 +73,9 @@ bool writeRecord(LogWriter& writer, const LogRecord& r) {
 
 // Streams the UBX input: each chunk's records are written and flushed at once.
 int runStream(const Settings& s, std::ostream& out) {
-  std::string why;
-  auto source = ByteSource::open(s.ubx_path, s.baud, &why);
+  auto source = ByteSource::open(s.ubx_path, s.baud);
   if (!source) {
-    std::cerr << "canyon-ubx2log: " << why << "\n";
+    std::cerr << "canyon-ubx2log: " << source.refusal().reason << "\n";
     return 1;
   }
   installStopHandlers();
@@ -101,13 +100,14 @@ int runStream(const Settings& s, std::ostream& out) {
     if (!writer.good()) done = true;
   };
   while (!done && !g_stop) {
-    const long n = source->read(buffer.data(), buffer.size(), &why);
-    if (n == 0) break;
-    if (n == -1) continue;  // interrupted: the loop condition sees g_stop
-    if (n < 0) {
-      std::cerr << "canyon-ubx2log: " << s.ubx_path << ": read failed: " << why << "\n";
+    const auto read = source->read(buffer.data(), buffer.size());
+    if (!read) {
+      std::cerr << "canyon-ubx2log: " << s.ubx_path << ": read failed: " << read.refusal().reason << "\n";
       break;
     }
+    const long n = *read;
+    if (n == 0) break;
+    if (n == -1) continue;  // interrupted: the loop condition sees g_stop
     emit(decoder.feed(buffer.data(), static_cast<std::size_t>(n)));
   }
   if (!done) emit(decoder.finish());
@@ -123,22 +123,22 @@ int runFiles(const Settings& s, std::ostream& out) {
   std::vector<LogRecord> records;
   std::vector<std::string> provenance;
   if (!s.ubx_path.empty()) {
-    std::string why;
-    auto source = ByteSource::open(s.ubx_path, s.baud, &why);
+    auto source = ByteSource::open(s.ubx_path, s.baud);
     if (!source) {
-      std::cerr << "canyon-ubx2log: " << why << "\n";
+      std::cerr << "canyon-ubx2log: " << source.refusal().reason << "\n";
       return 1;
     }
     UbxRecordDecoder decoder(s.ubx_path, decoderOptions(s));
     std::vector<std::uint8_t> buffer(1 << 16);
     while (true) {
-      const long n = source->read(buffer.data(), buffer.size(), &why);
-      if (n == 0) break;
-      if (n == -1) continue;
-      if (n < 0) {
-        std::cerr << "canyon-ubx2log: " << s.ubx_path << ": read failed: " << why << "\n";
+      const auto read = source->read(buffer.data(), buffer.size());
+      if (!read) {
+        std::cerr << "canyon-ubx2log: " << s.ubx_path << ": read failed: " << read.refusal().reason << "\n";
         return 1;
       }
+      const long n = *read;
+      if (n == 0) break;
+      if (n == -1) continue;
       auto part = decoder.feed(buffer.data(), static_cast<std::size_t>(n));
       records.insert(records.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
     }
@@ -150,16 +150,15 @@ int runFiles(const Settings& s, std::ostream& out) {
   }
   if (!s.imu_path.empty()) {
     const std::string tag_path = s.imu_tag_path.empty() ? s.imu_path + ".tag" : s.imu_tag_path;
-    std::string why;
     TimeTagReadSummary tag_summary;
-    const auto tag = readRtklibTimeTag(tag_path, &tag_summary, &why, s.max_problems);
+    const auto tag = readRtklibTimeTag(tag_path, &tag_summary, s.max_problems);
     if (!tag) {
-      std::cerr << "canyon-ubx2log: " << why << "\n";
+      std::cerr << "canyon-ubx2log: " << tag.refusal().reason << "\n";
       return 1;
     }
-    const auto imu = readImuCsv(s.imu_path, *tag, ImuCsvOptions{}, &why);
+    const auto imu = readImuCsv(s.imu_path, *tag, ImuCsvOptions{});
     if (!imu) {
-      std::cerr << "canyon-ubx2log: " << why << "\n";
+      std::cerr << "canyon-ubx2log: " << imu.refusal().reason << "\n";
       return 1;
     }
     if (!s.quiet) std::cerr << reportImu(s.imu_path, imu->summary, tag_summary, s.max_problems);
@@ -167,12 +166,11 @@ int runFiles(const Settings& s, std::ostream& out) {
     provenance.push_back(fmt::format("IMU (no orientation) from {} with time tags {}", s.imu_path, tag_path));
   }
   if (!s.pos_path.empty()) {
-    std::string why;
     RtklibPosOptions pos_options;
     pos_options.height_offset_m = s.truth_height_offset;
-    const auto pos = readRtklibPos(s.pos_path, pos_options, &why);
+    const auto pos = readRtklibPos(s.pos_path, pos_options);
     if (!pos) {
-      std::cerr << "canyon-ubx2log: " << why << "\n";
+      std::cerr << "canyon-ubx2log: " << pos.refusal().reason << "\n";
       return 1;
     }
     if (!s.quiet) std::cerr << reportPos(s.pos_path, pos->summary, s.max_problems);

@@ -39,21 +39,22 @@ std::unique_ptr<Estimator> Estimator::create(EstimatorKind kind, const Estimator
   return std::make_unique<EkfEstimator>(kind, options);
 }
 
-bool Estimator::addImu(const ImuSample& s, std::string* why) {
-  auto fail = [&](const char* reason) { if (why) *why = reason; return false; };
-  if (!s.specific_force.allFinite() || !s.angular_rate.allFinite()) return fail("IMU sample is not finite");
+std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
+  if (!s.specific_force.allFinite() || !s.angular_rate.allFinite())
+    return Refusal{RefusalCode::InvalidValue, "IMU sample is not finite"};
   if (s.orientation && (!s.orientation->coeffs().allFinite() || std::abs(s.orientation->norm() - 1.0) > 1e-3))
-    return fail("IMU orientation is not a unit quaternion");
-  if (!imu_.empty() && s.time <= imu_.back().time) return fail("IMU sample time is not after the previous sample");
-  if (initialized_ && s.time < last_epoch_time_) return fail("IMU sample is older than the last processed epoch");
+    return Refusal{RefusalCode::InvalidValue, "IMU orientation is not a unit quaternion"};
+  if (!imu_.empty() && s.time <= imu_.back().time)
+    return Refusal{RefusalCode::OutOfOrder, "IMU sample time is not after the previous sample"};
+  if (initialized_ && s.time < last_epoch_time_)
+    return Refusal{RefusalCode::OutOfOrder, "IMU sample is older than the last processed epoch"};
   if (options_.use_imu) imu_.push_back(s);
   if (!initialized_) pruneImu(s.time - kImuKeptBeforeInitialization);
-  return true;
+  return std::nullopt;
 }
 
-bool Estimator::insertEpoch(GpsNanos, const std::vector<FactorPtr>&, EpochResult&, std::string* why) {
-  *why = "an EKF cannot use an epoch older than its current state";
-  return false;
+std::optional<Refusal> Estimator::insertEpoch(GpsNanos, const std::vector<FactorPtr>&, EpochResult&) {
+  return Refusal{RefusalCode::OutOfOrder, "an EKF cannot use an epoch older than its current state"};
 }
 
 ProcessModel Estimator::transitionBetween(GpsNanos t0, GpsNanos t1, const Vec3& anchor) const {
@@ -72,8 +73,8 @@ void Estimator::pruneImu(GpsNanos before) {
   imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(first));
 }
 
-std::vector<FactorPtr> Estimator::pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
-                                                     const Vec3& position, std::string* why) const {
+OrRefusal<std::vector<FactorPtr>> Estimator::pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
+                                                                const Vec3& position) const {
   std::vector<FactorPtr> out;
   int skipped_low = 0, skipped_bad = 0;
   for (const SatelliteObservation& obs : epoch.observations) {
@@ -89,9 +90,10 @@ std::vector<FactorPtr> Estimator::pseudorangeFactors(const PseudorangeEpoch& epo
     f->setLoss(options_.gnss.pseudorange_loss);
     out.push_back(std::move(f));
   }
-  if (out.empty() && why)
-    *why = "no usable pseudorange (" + std::to_string(skipped_low) + " below the elevation mask, " +
-           std::to_string(skipped_bad) + " not finite)";
+  if (out.empty())
+    return Refusal{RefusalCode::BadCount, "no usable pseudorange (" + std::to_string(skipped_low) +
+                                              " below the elevation mask, " + std::to_string(skipped_bad) +
+                                              " not finite)"};
   return out;
 }
 
@@ -170,12 +172,11 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
   result.late = true;
   result.time = time;
   const auto start = std::chrono::steady_clock::now();
-  std::string why;
-  if (!insertEpoch(time, factors, result, &why)) {
+  if (const auto refusal = insertEpoch(time, factors, result)) {
     EpochResult refused;
     refused.late = true;
     refused.time = time;
-    refused.reason = "late epoch (older than the newest state) not used: " + why;
+    refused.reason = "late epoch (older than the newest state) not used: " + refusal->reason;
     return refused;
   }
   result.accepted = true;
@@ -193,26 +194,23 @@ EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
   if (coupling() != Coupling::Tight) { refused.reason = "pseudoranges are not used by a loosely coupled estimator"; return refused; }
   if (initialized_ && epoch.time == last_epoch_time_) { refused.reason = "epoch time equals the previous epoch's (duplicate)"; return refused; }
   if (initialized_ && epoch.time < last_epoch_time_) {
-    std::string why;
-    auto factors = pseudorangeFactors(epoch, epoch.time, newestState().segment<3>(StateLayout::kPosition), &why);
-    if (factors.empty()) { refused.late = true; refused.reason = why; return refused; }
-    return processLate(epoch.time, std::move(factors));
+    auto factors = pseudorangeFactors(epoch, epoch.time, newestState().segment<3>(StateLayout::kPosition));
+    if (!factors) { refused.late = true; refused.reason = factors.refusal().reason; return refused; }
+    return processLate(epoch.time, std::move(factors).value());
   }
   std::optional<FirstState> first;
   Vec3 position;
   if (!initialized_) {
-    std::string why;
-    const auto spp = solveSpp(epoch, SppOptions{}, &why);
-    if (!spp) { refused.reason = "waiting for a first single-point solution: " + why; return refused; }
+    const auto spp = solveSpp(epoch, SppOptions{});
+    if (!spp) { refused.reason = "waiting for a first single-point solution: " + spp.refusal().reason; return refused; }
     first = firstState(spp->position, &spp->clock_bias, &spp->system_present);
     position = spp->position;
   } else {
     position = newestState().segment<3>(StateLayout::kPosition);
   }
-  std::string why;
-  auto factors = pseudorangeFactors(epoch, epoch.time, position, &why);
-  if (factors.empty()) { refused.reason = why; return refused; }
-  return processMeasurements(epoch.time, std::move(factors), first ? &*first : nullptr);
+  auto factors = pseudorangeFactors(epoch, epoch.time, position);
+  if (!factors) { refused.reason = factors.refusal().reason; return refused; }
+  return processMeasurements(epoch.time, std::move(factors).value(), first ? &*first : nullptr);
 }
 
 EpochResult Estimator::addFix(const PositionFix& fix) {

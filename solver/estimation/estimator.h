@@ -17,6 +17,7 @@
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
 #include "solver/measurements.h"
+#include "solver/or_refusal.h"
 #include "solver/window.h"
 
 namespace canyon {
@@ -81,8 +82,8 @@ class Estimator {
   bool initialized() const { return initialized_; }
   const EstimatorOptions& options() const { return options_; }
 
-  // IMU samples must come in time order; an out-of-order or non-finite sample is rejected.
-  bool addImu(const ImuSample& sample, std::string* why = nullptr);
+  // IMU samples must come in time order; an out-of-order or non-finite sample is refused.
+  std::optional<Refusal> addImu(const ImuSample& sample);
   // A GNSS epoch. Tightly coupled estimators use pseudorange epochs and loosely coupled ones use
   // fixes; the other kind is refused with a reason. An epoch older than the newest state is late:
   // the factor graph inserts it between the held states around it when it lies inside the window
@@ -107,10 +108,10 @@ class Estimator {
                             const std::vector<FactorPtr>& measurements, EpochResult& result) = 0;
   virtual VecX newestState() const = 0;
   // Inserts a state at `time` (older than the newest) with its measurement factors and solves,
-  // filling `result` as processEpoch does. Returns false with the reason, changing nothing, when
-  // it cannot. Default: a filter cannot.
-  virtual bool insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements, EpochResult& result,
-                           std::string* why);
+  // filling `result` as processEpoch does. Refuses, changing nothing, when it cannot. Default: a
+  // filter cannot.
+  virtual std::optional<Refusal> insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements,
+                                             EpochResult& result);
   // IMU samples older than this time are no longer needed (the one at or before it is kept).
   // Default: the newest epoch; a smoother keeps the IMU of its window for late insertions.
   virtual GpsNanos imuNeededFrom() const { return last_epoch_time_; }
@@ -128,8 +129,9 @@ class Estimator {
                         const std::array<bool, kNumSystems>* present) const;
   EpochResult processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first);
   EpochResult processLate(GpsNanos time, std::vector<FactorPtr> factors);
-  std::vector<FactorPtr> pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key, const Vec3& position,
-                                            std::string* why) const;
+  // Refused when no observation is usable.
+  OrRefusal<std::vector<FactorPtr>> pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
+                                                       const Vec3& position) const;
   EpochResiduals residualsAt(const VecX& state, const std::vector<FactorPtr>& factors) const;
   void pruneImu(GpsNanos before);
 

@@ -64,32 +64,27 @@ FgoEstimator::Filtered FgoEstimator::filteredInsertion(const Filtered& previous,
   return out;
 }
 
-bool FgoEstimator::insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements, EpochResult& result,
-                               std::string* why) {
+std::optional<Refusal> FgoEstimator::insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements,
+                                                 EpochResult& result) {
   const std::vector<StateKey> keys = smoother_->activeKeys();  // keys are the states' times
   if (keys.empty() || time < keys.front()) {
-    *why = "older than the window's oldest state";
-    return false;
+    return Refusal{RefusalCode::OutOfOrder, "older than the window's oldest state"};
   }
   const auto after = std::upper_bound(keys.begin(), keys.end(), time);
   if (after == keys.end()) {
-    *why = "not older than the newest state";
-    return false;
+    return Refusal{RefusalCode::OutOfOrder, "not older than the newest state"};
   }
   const StateKey next = *after;
   const StateKey previous = *std::prev(after);
   if (previous == time) {
-    *why = "the window already holds a state at this time (duplicate)";
-    return false;
+    return Refusal{RefusalCode::Duplicate, "the window already holds a state at this time (duplicate)"};
   }
   const auto it = transitions_.find(next);
   if (it == transitions_.end() || it->second.factor->keys() != std::vector<StateKey>{previous, next}) {
-    *why = "no transition factor joins the states around it";
-    return false;
+    return Refusal{RefusalCode::RejectedByModel, "no transition factor joins the states around it"};
   }
   if (const auto oldest = oldestBufferedImu(); options().use_imu && oldest && *oldest > previous) {
-    *why = "the IMU samples around it are no longer kept (retention_s)";
-    return false;
+    return Refusal{RefusalCode::OutOfOrder, "the IMU samples around it are no longer kept (retention_s)"};
   }
   const Transition old = it->second;
   // The first half is integrated from the same state and anchor the replaced factor was: the
@@ -135,15 +130,13 @@ bool FgoEstimator::insertEpoch(GpsNanos time, const std::vector<FactorPtr>& meas
   try {
     smoother_->removeFactor(old.factor);
   } catch (const std::logic_error& e) {
-    *why = std::string("the smoother cannot remove a factor: ") + e.what();
-    return false;
+    return Refusal{RefusalCode::RejectedByModel, std::string("the smoother cannot remove a factor: ") + e.what()};
   }
   try {
     smoother_->insertState(time, time, initial);
   } catch (const std::logic_error& e) {
     smoother_->addFactor(old.factor);  // undo: the graph is as it was
-    *why = std::string("the smoother cannot insert a state: ") + e.what();
-    return false;
+    return Refusal{RefusalCode::RejectedByModel, std::string("the smoother cannot insert a state: ") + e.what()};
   }
   auto first = std::make_shared<TransitionFactor>(previous, time, into);
   transitions_[time] = Transition{first, old.anchor};
@@ -159,7 +152,7 @@ bool FgoEstimator::insertEpoch(GpsNanos time, const std::vector<FactorPtr>& meas
   if (late) filtered_[time] = *late;
   for (auto& [k, f] : refiltered) filtered_[k] = std::move(f);
   solveAndReport(result);
-  return true;
+  return std::nullopt;
 }
 
 MatX FgoEstimator::solveAndReport(EpochResult& result) {

@@ -32,8 +32,8 @@ class FgoEstimator final : public Estimator {
   void processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                     const std::vector<FactorPtr>& measurements, EpochResult& result) override;
   VecX newestState() const override { return smoother_->value(smoother_->newestKey()); }
-  bool insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements, EpochResult& result,
-                   std::string* why) override;
+  std::optional<Refusal> insertEpoch(GpsNanos time, const std::vector<FactorPtr>& measurements,
+                                     EpochResult& result) override;
   GpsNanos imuNeededFrom() const override;
 
  private:

@@ -22,12 +22,9 @@ void EphemerisStore::add(const BroadcastEphemeris& e) {
   while (list.size() > std::max<std::size_t>(options_.per_satellite, 1)) list.erase(list.begin());
 }
 
-const BroadcastEphemeris* EphemerisStore::select(GnssSystem system, int prn, GpsNanos t, std::string* why) const {
+OrRefusal<const BroadcastEphemeris*> EphemerisStore::select(GnssSystem system, int prn, GpsNanos t) const {
   const auto it = by_satellite_.find({index(system), prn});
-  if (it == by_satellite_.end()) {
-    if (why) *why = "no ephemeris received yet";
-    return nullptr;
-  }
+  if (it == by_satellite_.end()) return Refusal{RefusalCode::RejectedByModel, "no ephemeris received yet"};
   const double max_age = options_.max_age_s[index(system)];
   const BroadcastEphemeris* best = nullptr;
   bool unhealthy = false;
@@ -40,7 +37,9 @@ const BroadcastEphemeris* EphemerisStore::select(GnssSystem system, int prn, Gps
     }
     if (!best || age < std::abs(secondsBetween(best->toe, t))) best = &e;
   }
-  if (!best && why) *why = unhealthy ? "ephemeris marks the satellite unhealthy" : "ephemeris too old (beyond its validity)";
+  if (!best)
+    return Refusal{RefusalCode::RejectedByModel,
+                   unhealthy ? "ephemeris marks the satellite unhealthy" : "ephemeris too old (beyond its validity)"};
   return best;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "solver/gnss/gnss_ephemeris.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -27,8 +28,8 @@ class EphemerisStore {
   // Adds or replaces (same issue of data and toe) an ephemeris.
   void add(const BroadcastEphemeris& e);
 
-  // The ephemeris to use for (system, prn) at time t, or nullptr with the reason in *why.
-  const BroadcastEphemeris* select(GnssSystem system, int prn, GpsNanos t, std::string* why = nullptr) const;
+  // The ephemeris to use for (system, prn) at time t (never nullptr), or why there is none.
+  OrRefusal<const BroadcastEphemeris*> select(GnssSystem system, int prn, GpsNanos t) const;
 
   // Satellites with at least one ephemeris, per system.
   std::array<int, kNumSystems> satelliteCounts() const;

@@ -125,19 +125,21 @@ std::optional<std::string> optionsProblem(const SppOptions& o) {
 
 }  // namespace
 
-std::optional<SppSolution> solveSpp(const PseudorangeEpoch& epoch, const SppOptions& options, std::string* why) {
-  const auto fail = [&](const std::string& reason) -> std::optional<SppSolution> {
-    if (why) *why = fmt::format("SPP at {:.3f} s: {}", toSeconds(epoch.time), reason);
-    return std::nullopt;
+OrRefusal<SppSolution> solveSpp(const PseudorangeEpoch& epoch, const SppOptions& options) {
+  const auto refuse = [&](RefusalCode code, const std::string& reason) -> OrRefusal<SppSolution> {
+    return Refusal{code, fmt::format("SPP at {:.3f} s: {}", toSeconds(epoch.time), reason)};
   };
-  if (auto problem = optionsProblem(options)) return fail("invalid options: " + *problem);
+  // Well-formed input the least-squares fit cannot solve.
+  const auto fail = [&](const std::string& reason) { return refuse(RefusalCode::RejectedByModel, reason); };
+  if (auto problem = optionsProblem(options)) return refuse(RefusalCode::InvalidValue, "invalid options: " + *problem);
 
   std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < epoch.observations.size(); ++i) {
     const SatelliteObservation& obs = epoch.observations[i];
-    if (auto problem = observationProblem(obs)) return fail(fmt::format("observation {}: {}", i, *problem));
+    if (auto problem = observationProblem(obs))
+      return refuse(RefusalCode::InvalidValue, fmt::format("observation {}: {}", i, *problem));
     if (!seen.insert({index(obs.system), obs.prn}).second) {
-      return fail(fmt::format("observation {}: duplicate satellite {}", i, satelliteLabel(obs)));
+      return refuse(RefusalCode::Duplicate, fmt::format("observation {}: duplicate satellite {}", i, satelliteLabel(obs)));
     }
   }
 

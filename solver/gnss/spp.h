@@ -14,6 +14,7 @@
 #include "solver/gnss/dop.h"
 #include "solver/gnss/weighting.h"
 #include "solver/measurements.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -40,10 +41,9 @@ struct SppSolution {
   std::vector<double> residuals;                     // m, measured - predicted, aligned with used
 };
 
-// Fails (nullopt, reason in *why when given) with fewer observations than 3 + number of systems,
-// singular geometry, no convergence, non-finite input, duplicate satellites or invalid options.
-std::optional<SppSolution> solveSpp(const PseudorangeEpoch& epoch, const SppOptions& options,
-                                    std::string* why = nullptr);
+// Refuses (the reason says why) fewer observations than 3 + number of systems, singular geometry,
+// no convergence, non-finite input, duplicate satellites or invalid options.
+OrRefusal<SppSolution> solveSpp(const PseudorangeEpoch& epoch, const SppOptions& options);
 
 // The solution as a receiver fix for loosely coupled integration: covariance and HDOP filled in.
 PositionFix toPositionFix(const SppSolution& s);

@@ -59,7 +59,8 @@ TEST(RtklibImuCsvTest, UnitsAreConvertedToMetresPerSecondSquaredAndRadiansPerSec
   const SyntheticLog s = synthetic(30, false, false);
   const fs::path p = writeTemp("units.csv", s.text);
   std::string why;
-  const auto data = readImuCsv(p.string(), s.tag, {}, &why);
+  const auto data = readImuCsv(p.string(), s.tag, {});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   ASSERT_EQ(data->samples.size(), 30u);
   EXPECT_NEAR(data->samples[0].specific_force.z(), 1.011 * 9.80665, 1e-12);
@@ -147,13 +148,16 @@ TEST(RtklibImuCsvTest, TooFewTaggedLinesIsAnError) {
   s.tag.records.clear();
   const fs::path p = writeTemp("untagged.csv", s.text);
   std::string why;
-  EXPECT_FALSE(readImuCsv(p.string(), s.tag, {}, &why));
+  why = readImuCsv(p.string(), s.tag, {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("no records"), std::string::npos) << why;
   s.tag.records = {{5000, 1}};  // ends before the first line
-  EXPECT_FALSE(readImuCsv(p.string(), s.tag, {}, &why));
+  why = readImuCsv(p.string(), s.tag, {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("only 0 lines"), std::string::npos) << why;
   s.tag.records = {{5000, 100000}};  // one record covering every line: one arrival time, no clock rate
-  EXPECT_FALSE(readImuCsv(p.string(), s.tag, {}, &why));
+  why = readImuCsv(p.string(), s.tag, {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("not positive"), std::string::npos) << why;
   fs::remove(p);
 }
@@ -164,9 +168,11 @@ TEST(RtklibImuCsvTest, WalkMappingAgreesWithTheUpstreamConversionWithinTwentyMil
   const fs::path dir = walkDir() / "walk_0827";
   CANYON_NEEDS_DATA(fs::is_regular_file(dir / "imu_1730.csv"), "walk_0827 IMU", dir / "imu_1730.csv");
   std::string why;
-  const auto tag = readRtklibTimeTag((dir / "imu_1730.csv.tag").string(), nullptr, &why);
+  const auto tag = readRtklibTimeTag((dir / "imu_1730.csv.tag").string(), nullptr);
+  why = tag.reason();
   ASSERT_TRUE(tag) << why;
-  const auto data = readImuCsv((dir / "imu_1730.csv").string(), *tag, {}, &why);
+  const auto data = readImuCsv((dir / "imu_1730.csv").string(), *tag, {});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   EXPECT_TRUE(data->summary.crlf_restored);
   EXPECT_EQ(data->summary.malformed_lines, 2);  // the first and the last line are cut
@@ -198,9 +204,11 @@ TEST(RtklibImuCsvTest, DriveImuMapsWithAClockSlopeNearOne) {
   const fs::path dir = walkDir() / "drive_0708";
   CANYON_NEEDS_DATA(fs::is_regular_file(dir / "imu_1934.csv"), "drive_0708 IMU", dir / "imu_1934.csv");
   std::string why;
-  const auto tag = readRtklibTimeTag((dir / "imu_1934.csv.tag").string(), nullptr, &why);
+  const auto tag = readRtklibTimeTag((dir / "imu_1934.csv.tag").string(), nullptr);
+  why = tag.reason();
   ASSERT_TRUE(tag) << why;
-  const auto data = readImuCsv((dir / "imu_1934.csv").string(), *tag, {}, &why);
+  const auto data = readImuCsv((dir / "imu_1934.csv").string(), *tag, {});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   EXPECT_NEAR(data->summary.clock.slope, 1.0, 1e-3);
   EXPECT_LT(data->summary.clock.residual_rms_s, 0.05);

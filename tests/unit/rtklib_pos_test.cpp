@@ -40,7 +40,8 @@ TEST(RtklibPosTest, ReadsGpstCalendarLinesAndMarksQ1AsFixed) {
   const fs::path p = writeTemp("good.pos", std::string(kHeader) + line("2025/08/28 17:30:39.749", 1, 1.0, 0) +
                                               line("2025/08/28 17:30:39.999", 2));
   std::string why;
-  const auto data = readRtklibPos(p.string(), {}, &why);
+  const auto data = readRtklibPos(p.string(), {});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   ASSERT_EQ(data->points.size(), 2u);
   EXPECT_TRUE(data->points[0].fixed);
@@ -112,16 +113,20 @@ TEST(RtklibPosTest, MalformedLinesAreSkippedWithFileLineAndReason) {
 
 TEST(RtklibPosTest, FilesWithoutAUsableHeaderAreRefusedWithTheReason) {
   std::string why;
-  EXPECT_FALSE(readRtklibPos("/nonexistent/x.pos", {}, &why));
+  why = readRtklibPos("/nonexistent/x.pos", {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("cannot open"), std::string::npos);
   const fs::path a = writeTemp("noheader.pos", "2025/08/28 17:30:39.749 40 -105 1600 1 20\n");
-  EXPECT_FALSE(readRtklibPos(a.string(), {}, &why));
+  why = readRtklibPos(a.string(), {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find(":1: data before the column header"), std::string::npos) << why;
   const fs::path b = writeTemp("dms.pos", "%  GPST  latitude(d'\") longitude(d'\") height(m) Q ns\n");
-  EXPECT_FALSE(readRtklibPos(b.string(), {}, &why));
+  why = readRtklibPos(b.string(), {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("degrees-minutes-seconds"), std::string::npos) << why;
   const fs::path c = writeTemp("noq.pos", "%  GPST  latitude(deg) longitude(deg) height(m) ns\n");
-  EXPECT_FALSE(readRtklibPos(c.string(), {}, &why));
+  why = readRtklibPos(c.string(), {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("no Q"), std::string::npos) << why;
   for (const auto& p : {a, b, c}) fs::remove(p);
 }
@@ -130,7 +135,8 @@ TEST(RtklibPosTest, WalkReferenceHas536PointsOf349Fixed) {
   const fs::path p = test::sharedData() / "rtklibexplorer_gnss_imu" / "walk_0827" / "gnss_1730_sf.pos";
   CANYON_NEEDS_DATA(fs::is_regular_file(p), "walk_0827 reference", p);
   std::string why;
-  const auto data = readRtklibPos(p.string(), {}, &why);
+  const auto data = readRtklibPos(p.string(), {});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   EXPECT_EQ(data->summary.malformed_lines, 0);
   EXPECT_EQ(data->points.size(), 536u);  // SOURCES.md: Q=1 fix 349, Q=2 float 187

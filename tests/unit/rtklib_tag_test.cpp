@@ -33,7 +33,8 @@ std::vector<std::uint8_t> tagBytes(const std::vector<std::pair<std::uint32_t, st
 
 TEST(RtklibTagTest, StartTimeIsGpstSince1970AndRecordsAreKeptInOrder) {
   std::string why;
-  const auto tag = parseRtklibTimeTag(tagBytes({{113, 835}, {113, 841}, {128, 943}}), "imu.csv.tag", nullptr, &why);
+  const auto tag = parseRtklibTimeTag(tagBytes({{113, 835}, {113, 841}, {128, 943}}), "imu.csv.tag", nullptr);
+  why = tag.reason();
   ASSERT_TRUE(tag) << why;
   EXPECT_EQ(tag->header, "TIMETAG RTKLIB EX");
   EXPECT_EQ(tag->tick_f, 705026197u);
@@ -62,23 +63,28 @@ TEST(RtklibTagTest, RecordsGoingBackwardsAndATrailingPartialRecordAreReportedAnd
 
 TEST(RtklibTagTest, FilesThatAreNotTagFilesAreRefused) {
   std::string why;
-  EXPECT_FALSE(parseRtklibTimeTag(std::vector<std::uint8_t>(75, 0), "short.tag", nullptr, &why));
+  why = parseRtklibTimeTag(std::vector<std::uint8_t>(75, 0), "short.tag", nullptr).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("fewer than the 76"), std::string::npos) << why;
   auto bytes = tagBytes({});
   bytes[0] = 'X';
-  EXPECT_FALSE(parseRtklibTimeTag(bytes, "magic.tag", nullptr, &why));
+  why = parseRtklibTimeTag(bytes, "magic.tag", nullptr).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("TIMETAG"), std::string::npos) << why;
   bytes = tagBytes({});
   const double bad_fraction = 1.5;
   std::memcpy(bytes.data() + 68, &bad_fraction, sizeof bad_fraction);
-  EXPECT_FALSE(parseRtklibTimeTag(bytes, "frac.tag", nullptr, &why));
+  why = parseRtklibTimeTag(bytes, "frac.tag", nullptr).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("[0, 1)"), std::string::npos) << why;
   bytes = tagBytes({});
   const std::uint32_t before_gps = 1000;
   std::memcpy(bytes.data() + 64, &before_gps, sizeof before_gps);
-  EXPECT_FALSE(parseRtklibTimeTag(bytes, "old.tag", nullptr, &why));
+  why = parseRtklibTimeTag(bytes, "old.tag", nullptr).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("before the GPS epoch"), std::string::npos) << why;
-  EXPECT_FALSE(readRtklibTimeTag("/nonexistent/file.tag", nullptr, &why));
+  why = readRtklibTimeTag("/nonexistent/file.tag", nullptr).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("cannot open"), std::string::npos);
 }
 

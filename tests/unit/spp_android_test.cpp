@@ -44,9 +44,8 @@ Errors sppErrors(const std::vector<PseudorangeEpoch>& epochs, const std::vector<
   Errors out;
   double sum_h2 = 0, sum_up = 0;
   for (const auto& epoch : epochs) {
-    std::string why;
-    const auto s = solveSpp(epoch, SppOptions{}, &why);
-    EXPECT_TRUE(s) << why;
+    const auto s = solveSpp(epoch, SppOptions{});
+    EXPECT_TRUE(s) << s.reason();
     const GroundTruth* g = truthAt(truth, epoch.time);
     EXPECT_NE(g, nullptr) << "no reference within 0.5 s of " << toSeconds(epoch.time) << " s";
     if (!s || !g) continue;
@@ -76,9 +75,11 @@ TEST(SppAndroid, Pixel4In2021HasHorizontalErrorBelow15mPerEpochAnd9mRms) {
   const fs::path dir = fixtureDir("google_decimeter_2021");
   SKIP_WITHOUT(dir);
   std::string why;
-  const auto gnss = readAndroidGnss((dir / "Pixel4_derived.csv").string(), AndroidDerivedOptions{}, &why);
+  const auto gnss = readAndroidGnss((dir / "Pixel4_derived.csv").string(), AndroidDerivedOptions{});
+  why = gnss.reason();
   ASSERT_TRUE(gnss) << why;
-  const auto truth = readAndroidGroundTruth((dir / "Pixel4_ground_truth.csv").string(), {}, &why);
+  const auto truth = readAndroidGroundTruth((dir / "Pixel4_ground_truth.csv").string(), {});
+  why = truth.reason();
   ASSERT_TRUE(truth) << why;
   EXPECT_EQ(gnss->summary.malformed_lines, 0);
   EXPECT_EQ(truth->summary.malformed_lines, 0);
@@ -101,9 +102,11 @@ TEST(SppAndroid, DeviceGnssIn2022HasHorizontalErrorBelow10mPerEpochAnd7mRms) {
   const fs::path dir = fixtureDir("google_decimeter_2022");
   SKIP_WITHOUT(dir);
   std::string why;
-  const auto gnss = readAndroidGnss((dir / "device_gnss.csv").string(), AndroidDerivedOptions{}, &why);
+  const auto gnss = readAndroidGnss((dir / "device_gnss.csv").string(), AndroidDerivedOptions{});
+  why = gnss.reason();
   ASSERT_TRUE(gnss) << why;
-  const auto truth = readAndroidGroundTruth((dir / "ground_truth.csv").string(), {}, &why);
+  const auto truth = readAndroidGroundTruth((dir / "ground_truth.csv").string(), {});
+  why = truth.reason();
   ASSERT_TRUE(truth) << why;
   EXPECT_EQ(gnss->summary.malformed_lines, 0);
   ASSERT_EQ(gnss->epochs.size(), 6u);
@@ -124,9 +127,11 @@ TEST(SppAndroid, Pixel7ProIn2023HasHorizontalErrorBelow6mPerEpochAnd4mRms) {
   const fs::path dir = fixtureDir("google_decimeter_2023_pixel7pro");
   SKIP_WITHOUT(dir);
   std::string why;
-  const auto gnss = readAndroidGnss((dir / "device_gnss.csv").string(), AndroidDerivedOptions{}, &why);
+  const auto gnss = readAndroidGnss((dir / "device_gnss.csv").string(), AndroidDerivedOptions{});
+  why = gnss.reason();
   ASSERT_TRUE(gnss) << why;
-  const auto truth = readAndroidGroundTruth((dir / "ground_truth.csv").string(), {}, &why);
+  const auto truth = readAndroidGroundTruth((dir / "ground_truth.csv").string(), {});
+  why = truth.reason();
   ASSERT_TRUE(truth) << why;
   ASSERT_EQ(gnss->epochs.size(), 5u);
   const Errors e = sppErrors(gnss->epochs, truth->points);
@@ -164,7 +169,8 @@ TEST(AndroidDerivedReader, MapsTimeCorrectionsAndConstellations) {
                                                         derivedLine(3, 24, "GLO_G1", 23794983.727, 1134.758) +
                                                         derivedLine(6, 13, "GAL_E5A", 23522506.859, -2350.5));
   std::string why;
-  const auto data = readAndroidGnss(path.string(), AndroidDerivedOptions{}, &why);
+  const auto data = readAndroidGnss(path.string(), AndroidDerivedOptions{});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   ASSERT_EQ(data->epochs.size(), 1u);
   const PseudorangeEpoch& e = data->epochs[0];
@@ -232,7 +238,8 @@ TEST(AndroidDerivedReader, MalformedLinesAreReportedWithFileAndLineAndSkipped) {
                            derivedLine(1, 7, "GPS_L1", -5.0, 0);                                  // line 6
   const fs::path path = writeFile("derived_bad.csv", text);
   std::string why;
-  const auto data = readAndroidGnss(path.string(), AndroidDerivedOptions{}, &why);
+  const auto data = readAndroidGnss(path.string(), AndroidDerivedOptions{});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   EXPECT_EQ(data->summary.malformed_lines, 3);
   ASSERT_EQ(data->summary.problems.size(), 3u);
@@ -246,17 +253,21 @@ TEST(AndroidDerivedReader, MalformedLinesAreReportedWithFileAndLineAndSkipped) {
 
 TEST(AndroidDerivedReader, MissingFileOrColumnsFailTheRead) {
   std::string why;
-  EXPECT_FALSE(readAndroidGnss("/nonexistent/derived.csv", AndroidDerivedOptions{}, &why));
+  why = readAndroidGnss("/nonexistent/derived.csv", AndroidDerivedOptions{}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("/nonexistent/derived.csv: cannot open"), std::string::npos) << why;
 
   std::string header = kDerivedHeader;
   header.replace(header.find(",isrbM"), 6, "");
-  EXPECT_FALSE(readAndroidGnss(writeFile("derived_noisrb.csv", header).string(), AndroidDerivedOptions{}, &why));
+  why = readAndroidGnss(writeFile("derived_noisrb.csv", header).string(), AndroidDerivedOptions{}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("lacks column(s) isrbM"), std::string::npos) << why;
 
-  EXPECT_FALSE(readAndroidGnss(writeFile("not_gnss.csv", "a,b,c\n1,2,3\n").string(), AndroidDerivedOptions{}, &why));
+  why = readAndroidGnss(writeFile("not_gnss.csv", "a,b,c\n1,2,3\n").string(), AndroidDerivedOptions{}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find(":1: header is neither"), std::string::npos) << why;
-  EXPECT_FALSE(readAndroidGnss(writeFile("empty.csv", "").string(), AndroidDerivedOptions{}, &why));
+  why = readAndroidGnss(writeFile("empty.csv", "").string(), AndroidDerivedOptions{}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("empty"), std::string::npos) << why;
 }
 
@@ -268,7 +279,8 @@ TEST(AndroidGroundTruthReader, ConvertsGeodeticToEcefWithThe2021HeightCorrection
       "trace,Pixel4,1273529464442,97.0,-122.09,33.21,552.44,1.10,0.00,0.00,12.70\n";
   const fs::path path = writeFile("truth_2021.csv", text);
   std::string why;
-  const auto data = readAndroidGroundTruth(path.string(), {}, &why);
+  const auto data = readAndroidGroundTruth(path.string(), {});
+  why = data.reason();
   ASSERT_TRUE(data) << why;
   ASSERT_EQ(data->points.size(), 1u);
   const GroundTruth& g = data->points[0];

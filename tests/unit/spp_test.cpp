@@ -58,9 +58,8 @@ PseudorangeEpoch twoSystemEpoch() {
 
 TEST(Spp, RecoversPositionAndBothClocksFromExactPseudoranges) {
   const PseudorangeEpoch epoch = twoSystemEpoch();
-  std::string why;
-  const auto s = solveSpp(epoch, SppOptions{}, &why);
-  ASSERT_TRUE(s) << why;
+  const auto s = solveSpp(epoch, SppOptions{});
+  ASSERT_TRUE(s) << s.reason();
   EXPECT_LT((s->position - kReceiver).norm(), 1e-6);
   EXPECT_TRUE(s->system_present[index(GnssSystem::GPS)]);
   EXPECT_TRUE(s->system_present[index(GnssSystem::Galileo)]);
@@ -123,9 +122,8 @@ TEST(Spp, ElevationMaskDropsLowSatellitesAfterTheFirstFix) {
   epoch.observations.back().pseudorange += 80.0;  // the 3 deg satellite is also badly delayed
   SppOptions masked;
   masked.elevation_mask = 10 * kDeg;
-  std::string why;
-  const auto s = solveSpp(epoch, masked, &why);
-  ASSERT_TRUE(s) << why;
+  const auto s = solveSpp(epoch, masked);
+  ASSERT_TRUE(s) << s.reason();
   EXPECT_EQ(s->num_used, 9);
   for (int i : s->used) EXPECT_NE(i, 9);
   EXPECT_LT((s->position - kReceiver).norm(), 1e-6);
@@ -161,10 +159,10 @@ TEST(Spp, PositionFixCarriesCovarianceAndHdop) {
 }
 
 std::string failureOf(const PseudorangeEpoch& epoch, const SppOptions& options = {}) {
-  std::string why;
-  EXPECT_FALSE(solveSpp(epoch, options, &why));
-  EXPECT_FALSE(why.empty());
-  return why;
+  const auto s = solveSpp(epoch, options);
+  EXPECT_FALSE(s);
+  EXPECT_FALSE(s.reason().empty());
+  return s.reason();
 }
 
 TEST(Spp, FailsWithThreeSatellites) {

@@ -44,7 +44,8 @@ std::vector<std::uint8_t> rawxPayload(int measurements) {
 
 TEST(UbxMessagesTest, RawxFieldsAreReadAtTheirOffsets) {
   std::string why;
-  const auto e = parseRawx(rawxPayload(2), &why);
+  const auto e = parseRawx(rawxPayload(2));
+  why = e.reason();
   ASSERT_TRUE(e) << why;
   EXPECT_DOUBLE_EQ(e->receiver_tow_s, 408639.748);
   EXPECT_EQ(e->week, 2381);
@@ -71,7 +72,8 @@ TEST(UbxMessagesTest, RawxWhoseLengthDisagreesWithNumMeasIsRejected) {
     auto p = rawxPayload(3);
     p.resize(p.size() - cut);
     std::string why;
-    EXPECT_FALSE(parseRawx(p, &why));
+    why = parseRawx(p).reason();
+    EXPECT_FALSE(why.empty());
     EXPECT_NE(why.find("numMeas 3"), std::string::npos) << why;
   }
   for (std::size_t n = 0; n < 16; ++n) {  // shorter than the header: never read
@@ -87,15 +89,18 @@ TEST(UbxMessagesTest, RawxWithImpossibleTimeOrNonFiniteValuesIsRejected) {
   auto p = rawxPayload(1);
   put(p, 0, 604800.0);
   std::string why;
-  EXPECT_FALSE(parseRawx(p, &why));
+  why = parseRawx(p).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("rcvTow"), std::string::npos);
   p = rawxPayload(1);
   put(p, 16, std::nan(""));
-  EXPECT_FALSE(parseRawx(p, &why));
+  why = parseRawx(p).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("non-finite"), std::string::npos);
   p = rawxPayload(1);
   put<std::uint16_t>(p, 8, 60000);
-  EXPECT_FALSE(parseRawx(p, &why));
+  why = parseRawx(p).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("week"), std::string::npos);
 }
 
@@ -107,18 +112,21 @@ TEST(UbxMessagesTest, SfrbxWordsAndLengthCheck) {
   p[6] = 2;   // version
   for (int i = 0; i < 10; ++i) put<std::uint32_t>(p, 8 + 4 * i, 0x22C14D1Cu + i);
   std::string why;
-  const auto m = parseSfrbx(p, &why);
+  const auto m = parseSfrbx(p);
+  why = m.reason();
   ASSERT_TRUE(m) << why;
   EXPECT_EQ(m->sv_id, 10);
   ASSERT_EQ(m->words.size(), 10u);
   EXPECT_EQ(m->words[0], 0x22C14D1Cu);
   EXPECT_EQ(m->words[9], 0x22C14D1Cu + 9);
   p.pop_back();
-  EXPECT_FALSE(parseSfrbx(p, &why));
+  why = parseSfrbx(p).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("numWords 10"), std::string::npos) << why;
   std::vector<std::uint8_t> many(8 + 4 * 19, 0);  // BeiDou B-CNAV1 frames come as 19 words
   many[4] = 19;
-  ASSERT_TRUE(parseSfrbx(many, &why)) << why;
+  why = parseSfrbx(many).reason();
+  ASSERT_TRUE(why.empty()) << why;
   EXPECT_EQ(parseSfrbx(many)->words.size(), 19u);
 }
 
@@ -148,7 +156,8 @@ std::vector<std::uint8_t> navPvtPayload() {
 
 TEST(UbxMessagesTest, NavPvtFieldsAndFlags) {
   std::string why;
-  const auto p = parseNavPvt(navPvtPayload(), &why);
+  const auto p = parseNavPvt(navPvtPayload());
+  why = p.reason();
   ASSERT_TRUE(p) << why;
   EXPECT_EQ(p->itow_ms, 408639750u);
   EXPECT_EQ(p->utc.year, 2025);
@@ -166,7 +175,8 @@ TEST(UbxMessagesTest, NavPvtFieldsAndFlags) {
   EXPECT_DOUBLE_EQ(p->velocity_ned.x(), 0.5);
   for (std::size_t n : {0, 84, 91, 93}) {
     std::vector<std::uint8_t> q(n, 0);
-    EXPECT_FALSE(parseNavPvt(q, &why)) << n;
+    why = parseNavPvt(q).reason();
+    EXPECT_FALSE(why.empty()) << n;
   }
 }
 
@@ -174,7 +184,8 @@ TEST(UbxMessagesTest, NavPvtFixHasItsAccuracyAsCovarianceAndPdopAsHdopWithoutNav
   const auto pvt = *parseNavPvt(navPvtPayload());
   const GpsNanos reference = 2381LL * 604800 * kNanosPerSecond + 408639748000000LL;
   std::string why;
-  const auto fix = navPvtToFix(pvt, reference, std::nullopt, {}, &why);
+  const auto fix = navPvtToFix(pvt, reference, std::nullopt, {});
+  why = fix.reason();
   ASSERT_TRUE(fix) << why;
   EXPECT_EQ(fix->time, 2381LL * 604800 * kNanosPerSecond + 408639750000000LL);
   const Geodetic g = ecefToGeodetic(fix->position);
@@ -195,17 +206,20 @@ TEST(UbxMessagesTest, NavPvtWithoutAValidFixGivesNoFix) {
   auto payload = navPvtPayload();
   payload[21] = 0x00;  // gnssFixOK clear
   std::string why;
-  EXPECT_FALSE(navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, {}, &why));
+  why = navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("gnssFixOK"), std::string::npos);
   payload = navPvtPayload();
   payload[20] = 2;  // 2D
-  EXPECT_FALSE(navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, {}, &why));
+  why = navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, {}).reason();
+  EXPECT_FALSE(why.empty());
   NavPvtFixOptions accept_2d;
   accept_2d.accept_2d = true;
   EXPECT_TRUE(navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, accept_2d));
   payload = navPvtPayload();
   put<std::int32_t>(payload, 28, 950000000);  // latitude 95 deg
-  EXPECT_FALSE(navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, {}, &why));
+  why = navPvtToFix(*parseNavPvt(payload), 0, std::nullopt, {}).reason();
+  EXPECT_FALSE(why.empty());
   EXPECT_NE(why.find("out of range"), std::string::npos) << why;
 }
 

@@ -229,10 +229,9 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
     for (const EstimatorOutcome& e : epoch.estimators) {
       OutputContext context{id, e.kind, e.window_s, pseudoranges ? v.session.systemsSeen() : std::uint8_t{0}};
       const EpochResult& r = e.result;
-      if (!r.accepted) {
-        diagnose(&v, topic, WireHeader{id, epoch.time, epoch.seq},
-                 r.late ? canyon_v1_DIAGNOSTIC_OUT_OF_ORDER : canyon_v1_DIAGNOSTIC_REJECTED_BY_MODEL,
-                 fmt::format("{}: {}", estimatorName(e.kind), r.reason));
+      if (r.refusal) {
+        diagnose(&v, topic, WireHeader{id, epoch.time, epoch.seq}, wire::diagnosticCode(r.refusal->code),
+                 fmt::format("{}: {}", estimatorName(e.kind), r.refusal->reason));
         continue;
       }
       estimate_writer_.write(makeEstimate(context, r.newest, v.estimate_seq++));

@@ -10,7 +10,7 @@
 namespace canyon {
 bool EpochOutcome::usedByAny() const {
   for (const EstimatorOutcome& e : estimators)
-    if (e.result.accepted) return true;
+    if (e.result.accepted()) return true;
   return false;
 }
 
@@ -107,7 +107,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
     } else {
       e.result = s.estimator->addFix(std::get<PositionFix>(epoch.data));
     }
-    if (e.result.accepted) {
+    if (e.result.accepted()) {
       ++s.updates;
       s.latency.add(e.result.seconds);
     }

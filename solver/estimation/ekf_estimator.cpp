@@ -15,7 +15,7 @@ void EkfEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional
   key_ = key;
   time_ = time;
   result.iterations = 1;
-  if (!s.ok) result.reason = "innovation covariance not positive definite; update skipped";
+  if (!s.ok) result.solve_problem = "innovation covariance not positive definite; update skipped";
   result.newest = current();
   result.window = {result.newest};
 }

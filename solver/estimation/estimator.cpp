@@ -16,6 +16,16 @@ namespace {
 // Before the first epoch only this much IMU is kept: the first interval needs just the sample at
 // or before the first state, and a stream without usable GNSS must not grow memory for ever.
 constexpr GpsNanos kImuKeptBeforeInitialization = 10 * kNanosPerSecond;
+
+// A refused epoch: a late one is out of order, any other is the model's refusal.
+EpochResult refusedEpoch(GpsNanos time, bool late, std::string reason) {
+  EpochResult refused;
+  refused.time = time;
+  refused.late = late;
+  refused.refusal = Refusal{late ? RefusalCode::OutOfOrder : RefusalCode::RejectedByModel, std::move(reason)};
+  return refused;
+}
+
 }  // namespace
 
 std::string_view estimatorName(EstimatorKind k) {
@@ -160,7 +170,6 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   processEpoch(key, time, transition, factors, result);
   last_epoch_time_ = time;
   pruneImu(imuNeededFrom());
-  result.accepted = true;
   result.time = time;
   result.residuals = residualsAt(result.newest.state, factors);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -172,14 +181,8 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
   result.late = true;
   result.time = time;
   const auto start = std::chrono::steady_clock::now();
-  if (const auto refusal = insertEpoch(time, factors, result)) {
-    EpochResult refused;
-    refused.late = true;
-    refused.time = time;
-    refused.reason = "late epoch (older than the newest state) not used: " + refusal->reason;
-    return refused;
-  }
-  result.accepted = true;
+  if (const auto refusal = insertEpoch(time, factors, result))
+    return refusedEpoch(time, true, "late epoch (older than the newest state) not used: " + refusal->reason);
   result.inserted = true;
   pruneImu(imuNeededFrom());
   for (const StateEstimate& s : result.window)
@@ -189,36 +192,34 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
 }
 
 EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
-  EpochResult refused;
-  refused.time = epoch.time;
-  if (coupling() != Coupling::Tight) { refused.reason = "pseudoranges are not used by a loosely coupled estimator"; return refused; }
-  if (initialized_ && epoch.time == last_epoch_time_) { refused.reason = "epoch time equals the previous epoch's (duplicate)"; return refused; }
+  const auto refused = [&](std::string reason) { return refusedEpoch(epoch.time, false, std::move(reason)); };
+  if (coupling() != Coupling::Tight) return refused("pseudoranges are not used by a loosely coupled estimator");
+  if (initialized_ && epoch.time == last_epoch_time_) return refused("epoch time equals the previous epoch's (duplicate)");
   if (initialized_ && epoch.time < last_epoch_time_) {
     auto factors = pseudorangeFactors(epoch, epoch.time, newestState().segment<3>(StateLayout::kPosition));
-    if (!factors) { refused.late = true; refused.reason = factors.refusal().reason; return refused; }
+    if (!factors) return refusedEpoch(epoch.time, true, factors.refusal().reason);
     return processLate(epoch.time, std::move(factors).value());
   }
   std::optional<FirstState> first;
   Vec3 position;
   if (!initialized_) {
     const auto spp = solveSpp(epoch, SppOptions{});
-    if (!spp) { refused.reason = "waiting for a first single-point solution: " + spp.refusal().reason; return refused; }
+    if (!spp) return refused("waiting for a first single-point solution: " + spp.refusal().reason);
     first = firstState(spp->position, &spp->clock_bias, &spp->system_present);
     position = spp->position;
   } else {
     position = newestState().segment<3>(StateLayout::kPosition);
   }
   auto factors = pseudorangeFactors(epoch, epoch.time, position);
-  if (!factors) { refused.reason = factors.refusal().reason; return refused; }
+  if (!factors) return refused(factors.refusal().reason);
   return processMeasurements(epoch.time, std::move(factors).value(), first ? &*first : nullptr);
 }
 
 EpochResult Estimator::addFix(const PositionFix& fix) {
-  EpochResult refused;
-  refused.time = fix.time;
-  if (coupling() != Coupling::Loose) { refused.reason = "position fixes are not used by a tightly coupled estimator"; return refused; }
-  if (initialized_ && fix.time == last_epoch_time_) { refused.reason = "fix time equals the previous epoch's (duplicate)"; return refused; }
-  if (!fix.position.allFinite()) { refused.reason = "fix position is not finite"; return refused; }
+  const auto refused = [&](std::string reason) { return refusedEpoch(fix.time, false, std::move(reason)); };
+  if (coupling() != Coupling::Loose) return refused("position fixes are not used by a tightly coupled estimator");
+  if (initialized_ && fix.time == last_epoch_time_) return refused("fix time equals the previous epoch's (duplicate)");
+  if (!fix.position.allFinite()) return refused("fix position is not finite");
   Mat3 cov;
   const bool has_cov = fix.covariance && fix.covariance->allFinite() && fix.covariance->llt().info() == Eigen::Success;
   if (options_.gnss.use_fix_covariance && has_cov) {
@@ -228,8 +229,7 @@ EpochResult Estimator::addFix(const PositionFix& fix) {
   } else if (has_cov) {
     cov = *fix.covariance;
   } else {
-    refused.reason = "fix has neither an HDOP nor a valid covariance";
-    return refused;
+    return refused("fix has neither an HDOP nor a valid covariance");
   }
   auto f = std::make_shared<PositionFixFactor>(fix.time, fix.position, cov);
   f->setLoss(options_.gnss.fix_loss);

@@ -57,8 +57,9 @@ struct EpochResiduals {
 };
 
 struct EpochResult {
-  bool accepted = false;
-  std::string reason;                  // why the epoch was not used (accepted == false)
+  std::optional<Refusal> refusal;      // why the epoch was not used; none when it was
+  bool accepted() const { return !refusal; }
+  std::string solve_problem;           // accepted, but its update failed and the estimate was kept
   bool late = false;                   // older than the newest state: inserted, or refused as late
   bool inserted = false;               // late and inserted into the window (FGO)
   GpsNanos time = 0;                   // the epoch's time (the newest state's unless inserted)

@@ -159,7 +159,7 @@ MatX FgoEstimator::solveAndReport(EpochResult& result) {
   const SmootherSummary s = smoother_->update();
   result.iterations = s.iterations;
   result.rank_deficiency = s.rank_deficiency;
-  if (!s.error.empty()) result.reason = s.error;
+  if (!s.error.empty()) result.solve_problem = s.error;
   for (const DepartedState& d : smoother_->takeDeparted()) {
     StateEstimate e;  // covariance left NaN: not computed for departing states
     e.key = d.key;

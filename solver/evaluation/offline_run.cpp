@@ -38,7 +38,7 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
 
   auto process = [&](size_t i, const EpochResult& r) {
     EstimatorRun& run = out.runs[i];
-    if (!r.accepted) { run.refused.push_back(r.reason); return; }
+    if (r.refusal) { run.refused.push_back(r.refusal->reason); return; }
     ++run.epochs;
     run.realtime.push_back(r.newest);
     run.residuals.push_back(r.residuals);

@@ -44,7 +44,7 @@ TEST_P(IncrementalMemory, TwoHourRunStaysFlatAfterTheRetentionHorizon) {
   for (const LogRecord& r : log.records) {
     if (const auto* imu = std::get_if<ImuSample>(&r)) estimator->addImu(*imu);
     if (const auto* epoch = std::get_if<PseudorangeEpoch>(&r))
-      if (estimator->addPseudoranges(*epoch).accepted) trace.push_back(smoother.footprint());
+      if (estimator->addPseudoranges(*epoch).accepted()) trace.push_back(smoother.footprint());
   }
   ASSERT_GT(trace.size(), 7000u);
 

@@ -103,7 +103,7 @@ double insertionGap(EstimatorKind kind, const EstimatorOptions& options) {
   int compared = 0;
   for (const EpochResult& r : results) {
     if (r.late) {
-      EXPECT_TRUE(r.accepted && r.inserted) << r.reason;
+      EXPECT_TRUE(r.accepted() && r.inserted) << r.refusal->reason;
       EXPECT_EQ(r.time, d.late_time);
       EXPECT_TRUE(atTime(r.window, d.late_time)) << "the window holds the inserted state";
       EXPECT_EQ(r.newest.time, d.arrives_after) << "the newest state is re-estimated with it";
@@ -157,10 +157,11 @@ TEST(LateEpochInsertion, EkfRefusesTheLateEpochAndStaysWhatItWasWithoutIt) {
   for (const EpochResult& r : results) {
     if (r.late) {
       ++late;
-      EXPECT_FALSE(r.accepted);
-      EXPECT_NE(r.reason.find("late"), std::string::npos) << r.reason;
+      ASSERT_TRUE(r.refusal);
+      EXPECT_EQ(r.refusal->code, RefusalCode::OutOfOrder);
+      EXPECT_NE(r.refusal->reason.find("late"), std::string::npos) << r.refusal->reason;
     }
-    if (r.accepted) accepted.push_back(r.newest);
+    if (r.accepted()) accepted.push_back(r.newest);
   }
   EXPECT_EQ(late, 1);
   ASSERT_EQ(accepted.size(), offline.runs[0].realtime.size());
@@ -178,8 +179,9 @@ void expectRefusedAsOlderThanTheTail(const EstimatorOptions& options) {
   for (const EpochResult& r : feed(*fgo, d.records)) {
     if (!r.late) continue;
     ++late;
-    EXPECT_FALSE(r.accepted);
-    EXPECT_NE(r.reason.find("older than the window's oldest state"), std::string::npos) << r.reason;
+    ASSERT_TRUE(r.refusal);
+    EXPECT_EQ(r.refusal->code, RefusalCode::OutOfOrder);
+    EXPECT_NE(r.refusal->reason.find("older than the window's oldest state"), std::string::npos) << r.refusal->reason;
   }
   EXPECT_EQ(late, 1);
 }

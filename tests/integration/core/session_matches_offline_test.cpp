@@ -43,7 +43,7 @@ SessionRun runSession(VehicleSession& session, const std::vector<Arrival>& arriv
   auto collect = [&](const SessionStep& step) {
     for (const EpochOutcome& e : step.epochs)
       for (const EstimatorOutcome& o : e.estimators) {
-        if (o.result.accepted) out.realtime[o.kind].push_back(o.result.newest);
+        if (o.result.accepted()) out.realtime[o.kind].push_back(o.result.newest);
         auto& final = out.final[o.kind];
         final.insert(final.end(), o.result.departed.begin(), o.result.departed.end());
       }

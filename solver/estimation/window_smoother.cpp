@@ -202,7 +202,7 @@ SmootherSummary WindowSmoother::update() {
       for (StateKey k : f->keys()) cols.push_back(offset[k]);
       system.addRows(lin.residual, cols, lin.jacobians);
     }
-    LinearSolveInfo info;
+    LinearSolveStatus info;
     const VecX dx = system.solve(options_.linear_solver, lambda, &info);
     summary.iterations = it + 1;
     summary.rank_deficiency = std::max(summary.rank_deficiency, info.rank_deficiency);

@@ -55,11 +55,11 @@ void CholeskyFactorization::release() {
   if (delta_b_) cholmod_l_free_dense(&delta_b_, c);
 }
 
-FactorizationStatus CholeskyFactorization::rebuild(long size, const std::vector<const LinearizedRows*>& rows) {
+LinearSolveStatus CholeskyFactorization::rebuild(long size, const std::vector<const LinearizedRows*>& rows) {
   release();
   cholmod_common* c = session_.get();
   size_ = size;
-  FactorizationStatus status;
+  LinearSolveStatus status;
 
   // A = J^T (positions x rows); CHOLMOD factorises A A^T = J^T J. Untouched positions get an
   // identity row (the placeholder).

@@ -18,7 +18,7 @@ class CholeskyFactorization final : public LinearFactorization {
   CholeskyFactorization() = default;
   ~CholeskyFactorization() override;
 
-  FactorizationStatus rebuild(long size, const std::vector<const LinearizedRows*>& rows) override;
+  LinearSolveStatus rebuild(long size, const std::vector<const LinearizedRows*>& rows) override;
   void add(const std::vector<const LinearizedRows*>& rows) override;
   bool remove(const std::vector<const LinearizedRows*>& rows) override;
   bool replace(const std::vector<RowReplacement>& changes) override;

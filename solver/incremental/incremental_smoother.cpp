@@ -338,7 +338,7 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
     r.in_system = true;
     rows.push_back(&r.rows);
   }
-  const FactorizationStatus status = linear_->rebuild(size_, rows);
+  const LinearSolveStatus status = linear_->rebuild(size_, rows);
   ++refactorizations_;
   work_.refactorized = true;
   updates_since_rebuild_ = 0;
@@ -358,7 +358,7 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
       r.in_system = true;
       rows.push_back(&r.rows);
     }
-    const FactorizationStatus retry = linear_->rebuild(size_, rows);
+    const LinearSolveStatus retry = linear_->rebuild(size_, rows);
     if (!retry.ok) summary.error = "the window could not be factorised even with regularisation: " + retry.error;
   }
 }

@@ -14,22 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "solver/core/linear_solve_status.h"
 #include "solver/incremental/linearized_rows.h"
 
 namespace canyon {
-
-struct FactorizationStatus {
-  bool ok = true;
-  int rank_deficiency = 0;  // pivots the factorisation could not determine
-  std::string error;
-};
 
 class LinearFactorization {
  public:
   virtual ~LinearFactorization() = default;
 
   // Discards the factorisation and factorises `rows` over `size` positions from scratch.
-  virtual FactorizationStatus rebuild(long size, const std::vector<const LinearizedRows*>& rows) = 0;
+  virtual LinearSolveStatus rebuild(long size, const std::vector<const LinearizedRows*>& rows) = 0;
   // Adds rows (an update). Their positions must lie inside the factorisation.
   virtual void add(const std::vector<const LinearizedRows*>& rows) = 0;
   // Removes rows added before, with exactly the values they were added with (a downdate). False

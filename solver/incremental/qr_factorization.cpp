@@ -30,8 +30,8 @@ void QrFactorization::rowOf(const LinearizedRows& rows, long i, std::vector<Tria
   }
 }
 
-FactorizationStatus QrFactorization::rebuild(long size, const std::vector<const LinearizedRows*>& rows) {
-  FactorizationStatus status;
+LinearSolveStatus QrFactorization::rebuild(long size, const std::vector<const LinearizedRows*>& rows) {
+  LinearSolveStatus status;
   r_.reset(size);
   solution_.assign(size, 0.0);
   propagated_.assign(size, 0.0);

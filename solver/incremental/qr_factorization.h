@@ -15,7 +15,7 @@ namespace canyon {
 
 class QrFactorization final : public LinearFactorization {
  public:
-  FactorizationStatus rebuild(long size, const std::vector<const LinearizedRows*>& rows) override;
+  LinearSolveStatus rebuild(long size, const std::vector<const LinearizedRows*>& rows) override;
   void add(const std::vector<const LinearizedRows*>& rows) override;
   bool remove(const std::vector<const LinearizedRows*>& rows) override;
   bool replace(const std::vector<RowReplacement>& changes) override;

@@ -51,10 +51,11 @@ cholmod_sparse* buildMatrix(const std::vector<long>& ri, const std::vector<long>
 
 }  // namespace
 
-Eigen::VectorXd SparseLeastSquares::solve(LinearSolverKind kind, double lambda, LinearSolveInfo* info) const {
-  LinearSolveInfo local;
-  LinearSolveInfo& out = info ? *info : local;
+Eigen::VectorXd SparseLeastSquares::solve(LinearSolverKind kind, double lambda, LinearSolveStatus* info) const {
+  LinearSolveStatus local;
+  LinearSolveStatus& out = info ? *info : local;
   out = {};
+  out.ok = false;  // until a finite result is in hand
   std::vector<long> ri, ci;
   std::vector<double> v;
   ri.reserve(entries_.size() + cols_);
@@ -119,10 +120,11 @@ Eigen::VectorXd SparseLeastSquares::solve(LinearSolverKind kind, double lambda, 
   return dx;
 }
 
-Eigen::MatrixXd SparseLeastSquares::covarianceBlock(int offset, int size, LinearSolveInfo* info) const {
-  LinearSolveInfo local;
-  LinearSolveInfo& out = info ? *info : local;
+Eigen::MatrixXd SparseLeastSquares::covarianceBlock(int offset, int size, LinearSolveStatus* info) const {
+  LinearSolveStatus local;
+  LinearSolveStatus& out = info ? *info : local;
   out = {};
+  out.ok = false;  // until a finite result is in hand
   std::vector<long> ri, ci;
   std::vector<double> v;
   for (const Triplet& e : entries_) { ri.push_back(e.row); ci.push_back(e.col); v.push_back(e.value); }

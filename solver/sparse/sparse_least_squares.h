@@ -8,14 +8,9 @@
 #include <vector>
 
 #include "solver/core/estimator_options.h"
+#include "solver/core/linear_solve_status.h"
 
 namespace canyon {
-
-struct LinearSolveInfo {
-  bool ok = false;
-  int rank_deficiency = 0;  // columns the factorisation could not determine (0 when healthy)
-  std::string error;
-};
 
 class SparseLeastSquares {
  public:
@@ -30,9 +25,9 @@ class SparseLeastSquares {
   int rows() const { return rows_; }
   int columns() const { return cols_; }
 
-  Eigen::VectorXd solve(LinearSolverKind kind, double lambda, LinearSolveInfo* info) const;
+  Eigen::VectorXd solve(LinearSolverKind kind, double lambda, LinearSolveStatus* info) const;
   // Block of (J^T J)^-1 for columns [offset, offset + size).
-  Eigen::MatrixXd covarianceBlock(int offset, int size, LinearSolveInfo* info) const;
+  Eigen::MatrixXd covarianceBlock(int offset, int size, LinearSolveStatus* info) const;
   // The dense normal-equation matrix J^T J (for marginalisation over small state sets and tests).
   Eigen::MatrixXd denseNormalMatrix() const;
   Eigen::VectorXd denseGradient() const;  // J^T r

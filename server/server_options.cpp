@@ -78,14 +78,6 @@ std::string readFile(const std::string& path) {
 
 }  // namespace
 
-std::optional<double> parseWindowText(const std::string& text) {
-  try {
-    return Window::parse(text).seconds();
-  } catch (const std::invalid_argument&) {
-    return std::nullopt;
-  }
-}
-
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names) {
   std::vector<EstimatorKind> out;
   for (const std::string& name : names) {

@@ -63,10 +63,6 @@ EstimatorOptions loadEstimatorOptionsWithOverrides(const std::string& estimator_
 // "ekf-lc,fgo-tc" -> kinds; throws std::runtime_error naming an unknown name or a repeat.
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names);
 
-// Window::parse (solver/window.h) as the smoothers' seconds (infinity for batch); nullopt when the
-// text is no window.
-std::optional<double> parseWindowText(const std::string& text);
-
 }  // namespace canyon
 
 namespace canyon {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include "server/server_options.h"
 
@@ -66,11 +67,13 @@ TEST(ServerOptions, OverridesSetSingleEstimatorKeysWithTheEstimatorConfigsChecks
 }
 
 TEST(ServerOptions, WindowTextIsSecondsOrBatch) {
-  EXPECT_EQ(parseWindowText("30"), 30.0);
-  EXPECT_TRUE(std::isinf(*parseWindowText("batch")));
-  EXPECT_FALSE(parseWindowText("-1"));
-  EXPECT_FALSE(parseWindowText("30s"));
-  EXPECT_FALSE(parseWindowText("nan"));
+  EXPECT_EQ(Window::parse("30"), Window::ofSeconds(30));
+  EXPECT_EQ(Window::parse("30").seconds(), 30.0);
+  EXPECT_TRUE(Window::parse("batch").isBatch());
+  EXPECT_TRUE(std::isinf(Window::parse("batch").seconds()));
+  EXPECT_THROW(Window::parse("-1"), std::invalid_argument);
+  EXPECT_THROW(Window::parse("30s"), std::invalid_argument);
+  EXPECT_THROW(Window::parse("nan"), std::invalid_argument);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace canyon {
 bool EpochOutcome::usedByAny() const {
   for (const EstimatorOutcome& e : estimators)
-    if (e.result.accepted) return true;
+    if (e.result.accepted()) return true;
   return false;
 }
 
@@ -94,8 +94,8 @@ void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     if (!s.estimator) continue;
-    std::string why;
-    if (!s.estimator->addImu(imu.sample, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
+    const auto refusal = s.estimator->addImu(imu.sample);
+    if (refusal && !refused) refused = fmt::format("{}: {}", estimatorName(kind), refusal->reason);
   }
   if (refused) {
     step.imu_rejections.push_back({imu.seq, imu.sample.time, {RefusalCode::RejectedByModel, *refused}});
@@ -122,7 +122,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
     } else {
       e.result = s.estimator->addFix(std::get<PositionFix>(epoch.data));
     }
-    if (e.result.accepted) {
+    if (e.result.accepted()) {
       ++s.updates;
       s.latency.add(e.result.seconds);
     }

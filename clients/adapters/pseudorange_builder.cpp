@@ -52,12 +52,12 @@ PseudorangeBuilder::PseudorangeBuilder(PseudorangeBuilderOptions options) : opti
 
 std::optional<PseudorangeBuilder::Candidate> PseudorangeBuilder::candidateFor(const TrackedSignal& s, GpsNanos t_rx,
                                                                               const EphemerisStore& ephemerides) {
-  std::string why;
-  const BroadcastEphemeris* eph = ephemerides.select(s.system, s.prn, t_rx, &why);
-  if (!eph) {
-    ++summary_.skipped[fmt::format("{}: {}", systemName(s.system), why)];
+  const auto selected = ephemerides.select(s.system, s.prn, t_rx);
+  if (!selected) {
+    ++summary_.skipped[fmt::format("{}: {}", systemName(s.system), selected.refusal().reason)];
     return std::nullopt;
   }
+  const BroadcastEphemeris* eph = *selected;
   Candidate c;
   c.frequency_hz = s.frequency_hz;
   SatelliteObservation& obs = c.obs;

@@ -16,6 +16,16 @@ namespace {
 // Before the first epoch only this much IMU is kept: the first interval needs just the sample at
 // or before the first state, and a stream without usable GNSS must not grow memory for ever.
 constexpr GpsNanos kImuKeptBeforeInitialization = 10 * kNanosPerSecond;
+
+// A refused epoch: a late one is out of order, any other is the model's refusal.
+EpochResult refusedEpoch(GpsNanos time, bool late, std::string reason) {
+  EpochResult refused;
+  refused.time = time;
+  refused.late = late;
+  refused.refusal = Refusal{late ? RefusalCode::OutOfOrder : RefusalCode::RejectedByModel, std::move(reason)};
+  return refused;
+}
+
 }  // namespace
 
 std::string_view estimatorName(EstimatorKind k) {
@@ -39,21 +49,22 @@ std::unique_ptr<Estimator> Estimator::create(EstimatorKind kind, const Estimator
   return std::make_unique<EkfEstimator>(kind, options);
 }
 
-bool Estimator::addImu(const ImuSample& s, std::string* why) {
-  auto fail = [&](const char* reason) { if (why) *why = reason; return false; };
-  if (!s.specific_force.allFinite() || !s.angular_rate.allFinite()) return fail("IMU sample is not finite");
+std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
+  if (!s.specific_force.allFinite() || !s.angular_rate.allFinite())
+    return Refusal{RefusalCode::InvalidValue, "IMU sample is not finite"};
   if (s.orientation && (!s.orientation->coeffs().allFinite() || std::abs(s.orientation->norm() - 1.0) > 1e-3))
-    return fail("IMU orientation is not a unit quaternion");
-  if (!imu_.empty() && s.time <= imu_.back().time) return fail("IMU sample time is not after the previous sample");
-  if (initialized_ && s.time < last_epoch_time_) return fail("IMU sample is older than the last processed epoch");
+    return Refusal{RefusalCode::InvalidValue, "IMU orientation is not a unit quaternion"};
+  if (!imu_.empty() && s.time <= imu_.back().time)
+    return Refusal{RefusalCode::OutOfOrder, "IMU sample time is not after the previous sample"};
+  if (initialized_ && s.time < last_epoch_time_)
+    return Refusal{RefusalCode::OutOfOrder, "IMU sample is older than the last processed epoch"};
   if (options_.use_imu) imu_.push_back(s);
   if (!initialized_) pruneImu(s.time - kImuKeptBeforeInitialization);
-  return true;
+  return std::nullopt;
 }
 
-bool Estimator::insertEpoch(GpsNanos, const std::vector<FactorPtr>&, EpochResult&, std::string* why) {
-  *why = "an EKF cannot use an epoch older than its current state";
-  return false;
+std::optional<Refusal> Estimator::insertEpoch(GpsNanos, const std::vector<FactorPtr>&, EpochResult&) {
+  return Refusal{RefusalCode::OutOfOrder, "an EKF cannot use an epoch older than its current state"};
 }
 
 ProcessModel Estimator::transitionBetween(GpsNanos t0, GpsNanos t1, const Vec3& anchor) const {
@@ -72,8 +83,8 @@ void Estimator::pruneImu(GpsNanos before) {
   imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(first));
 }
 
-std::vector<FactorPtr> Estimator::pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
-                                                     const Vec3& position, std::string* why) const {
+OrRefusal<std::vector<FactorPtr>> Estimator::pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
+                                                                const Vec3& position) const {
   std::vector<FactorPtr> out;
   int skipped_low = 0, skipped_bad = 0;
   for (const SatelliteObservation& obs : epoch.observations) {
@@ -89,9 +100,10 @@ std::vector<FactorPtr> Estimator::pseudorangeFactors(const PseudorangeEpoch& epo
     f->setLoss(options_.gnss.pseudorange_loss);
     out.push_back(std::move(f));
   }
-  if (out.empty() && why)
-    *why = "no usable pseudorange (" + std::to_string(skipped_low) + " below the elevation mask, " +
-           std::to_string(skipped_bad) + " not finite)";
+  if (out.empty())
+    return Refusal{RefusalCode::BadCount, "no usable pseudorange (" + std::to_string(skipped_low) +
+                                              " below the elevation mask, " + std::to_string(skipped_bad) +
+                                              " not finite)"};
   return out;
 }
 
@@ -158,7 +170,6 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   processEpoch(key, time, transition, factors, result);
   last_epoch_time_ = time;
   pruneImu(imuNeededFrom());
-  result.accepted = true;
   result.time = time;
   result.residuals = residualsAt(result.newest.state, factors);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -170,15 +181,8 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
   result.late = true;
   result.time = time;
   const auto start = std::chrono::steady_clock::now();
-  std::string why;
-  if (!insertEpoch(time, factors, result, &why)) {
-    EpochResult refused;
-    refused.late = true;
-    refused.time = time;
-    refused.reason = "late epoch (older than the newest state) not used: " + why;
-    return refused;
-  }
-  result.accepted = true;
+  if (const auto refusal = insertEpoch(time, factors, result))
+    return refusedEpoch(time, true, "late epoch (older than the newest state) not used: " + refusal->reason);
   result.inserted = true;
   pruneImu(imuNeededFrom());
   for (const StateEstimate& s : result.window)
@@ -188,39 +192,34 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
 }
 
 EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
-  EpochResult refused;
-  refused.time = epoch.time;
-  if (coupling() != Coupling::Tight) { refused.reason = "pseudoranges are not used by a loosely coupled estimator"; return refused; }
-  if (initialized_ && epoch.time == last_epoch_time_) { refused.reason = "epoch time equals the previous epoch's (duplicate)"; return refused; }
+  const auto refused = [&](std::string reason) { return refusedEpoch(epoch.time, false, std::move(reason)); };
+  if (coupling() != Coupling::Tight) return refused("pseudoranges are not used by a loosely coupled estimator");
+  if (initialized_ && epoch.time == last_epoch_time_) return refused("epoch time equals the previous epoch's (duplicate)");
   if (initialized_ && epoch.time < last_epoch_time_) {
-    std::string why;
-    auto factors = pseudorangeFactors(epoch, epoch.time, newestState().segment<3>(StateLayout::kPosition), &why);
-    if (factors.empty()) { refused.late = true; refused.reason = why; return refused; }
-    return processLate(epoch.time, std::move(factors));
+    auto factors = pseudorangeFactors(epoch, epoch.time, newestState().segment<3>(StateLayout::kPosition));
+    if (!factors) return refusedEpoch(epoch.time, true, factors.refusal().reason);
+    return processLate(epoch.time, std::move(factors).value());
   }
   std::optional<FirstState> first;
   Vec3 position;
   if (!initialized_) {
-    std::string why;
-    const auto spp = solveSpp(epoch, SppOptions{}, &why);
-    if (!spp) { refused.reason = "waiting for a first single-point solution: " + why; return refused; }
+    const auto spp = solveSpp(epoch, SppOptions{});
+    if (!spp) return refused("waiting for a first single-point solution: " + spp.refusal().reason);
     first = firstState(spp->position, &spp->clock_bias, &spp->system_present);
     position = spp->position;
   } else {
     position = newestState().segment<3>(StateLayout::kPosition);
   }
-  std::string why;
-  auto factors = pseudorangeFactors(epoch, epoch.time, position, &why);
-  if (factors.empty()) { refused.reason = why; return refused; }
-  return processMeasurements(epoch.time, std::move(factors), first ? &*first : nullptr);
+  auto factors = pseudorangeFactors(epoch, epoch.time, position);
+  if (!factors) return refused(factors.refusal().reason);
+  return processMeasurements(epoch.time, std::move(factors).value(), first ? &*first : nullptr);
 }
 
 EpochResult Estimator::addFix(const PositionFix& fix) {
-  EpochResult refused;
-  refused.time = fix.time;
-  if (coupling() != Coupling::Loose) { refused.reason = "position fixes are not used by a tightly coupled estimator"; return refused; }
-  if (initialized_ && fix.time == last_epoch_time_) { refused.reason = "fix time equals the previous epoch's (duplicate)"; return refused; }
-  if (!fix.position.allFinite()) { refused.reason = "fix position is not finite"; return refused; }
+  const auto refused = [&](std::string reason) { return refusedEpoch(fix.time, false, std::move(reason)); };
+  if (coupling() != Coupling::Loose) return refused("position fixes are not used by a tightly coupled estimator");
+  if (initialized_ && fix.time == last_epoch_time_) return refused("fix time equals the previous epoch's (duplicate)");
+  if (!fix.position.allFinite()) return refused("fix position is not finite");
   Mat3 cov;
   const bool has_cov = fix.covariance && fix.covariance->allFinite() && fix.covariance->llt().info() == Eigen::Success;
   if (options_.gnss.use_fix_covariance && has_cov) {
@@ -230,8 +229,7 @@ EpochResult Estimator::addFix(const PositionFix& fix) {
   } else if (has_cov) {
     cov = *fix.covariance;
   } else {
-    refused.reason = "fix has neither an HDOP nor a valid covariance";
-    return refused;
+    return refused("fix has neither an HDOP nor a valid covariance");
   }
   auto f = std::make_shared<PositionFixFactor>(fix.time, fix.position, cov);
   f->setLoss(options_.gnss.fix_loss);

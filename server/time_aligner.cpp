@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 
 
 namespace canyon {
@@ -18,23 +19,35 @@ WallClock::duration toDuration(double seconds) {
 
 TimeAligner::TimeAligner(AlignmentOptions options) : options_(options) {}
 
-std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
+template <class Held>
+std::optional<Refusal> TimeAligner::hold(const char* what, const Held& sample, const std::optional<GpsNanos>& last_released,
+                                         std::map<GpsNanos, Held>& held, std::optional<GpsNanos>& newest,
+                                         WallClock::time_point now) {
   if (!first_seen_) first_seen_ = now;
-  const GpsNanos t = imu.sample.time;
-  if ((last_released_imu_ && t == *last_released_imu_) || imu_.count(t)) {
+  const GpsNanos t = sample.sample.time;
+  if ((last_released && t == *last_released) || held.count(t)) {
     return Refusal{RefusalCode::Duplicate,
-                   fmt::format("IMU sample at {:.3f} s has the time of one already received", toSeconds(t))};
+                   fmt::format("{} sample at {:.3f} s has the time of one already received", what, toSeconds(t))};
   }
   if (processed_until_ && t <= *processed_until_) {
     return Refusal{RefusalCode::OutOfOrder,
-                   fmt::format("IMU sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
+                   fmt::format("{} sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
                                "was already processed (it came too late to be sorted in)",
-                               toSeconds(t), toSeconds(*processed_until_))};
+                               what, toSeconds(t), toSeconds(*processed_until_))};
   }
-  imu_.emplace(t, imu);
-  if (!newest_imu_ || t > *newest_imu_) newest_imu_ = t;
-  last_imu_arrival_ = now;
+  held.emplace(t, sample);
+  if (!newest || t > *newest) newest = t;
   return std::nullopt;
+}
+
+std::optional<Refusal> TimeAligner::addOdometry(const SequencedOdometry& odometry, WallClock::time_point now) {
+  return hold("odometry", odometry, last_released_odometry_, odometry_, newest_odometry_, now);
+}
+
+std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
+  auto refused = hold("IMU", imu, last_released_imu_, imu_, newest_imu_, now);
+  if (!refused) last_imu_arrival_ = now;
+  return refused;
 }
 
 std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
@@ -55,9 +68,12 @@ std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_po
 bool TimeAligner::ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const {
   const GpsNanos t = p.epoch.time();
   if (processed_until_ && t <= *processed_until_) return true;  // its IMU is all out already
-  // The IMU stream has passed it by more than the reorder window, so samples at or before t that
-  // were merely swapped in transit have arrived too.
-  if (newest_imu_ && *newest_imu_ > t + fromSeconds(options_.reorder_window_s)) return true;
+  // Every sample stream the vehicle sends (IMU, odometry) has passed it by more than the reorder
+  // window, so samples at or before t that were merely swapped in transit have arrived too.
+  const auto passed = [&](const std::optional<GpsNanos>& newest) {
+    return !newest || *newest > t + fromSeconds(options_.reorder_window_s);
+  };
+  if ((newest_imu_ || newest_odometry_) && passed(newest_imu_) && passed(newest_odometry_)) return true;
   if (!holds_may_expire) return false;
   const auto hold = toDuration(options_.imu_hold_s);
   if (now - p.arrival >= hold) return true;                     // waited long enough
@@ -66,11 +82,22 @@ bool TimeAligner::ready(const Pending& p, WallClock::time_point now, bool holds_
 }
 
 void TimeAligner::releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out) {
-  while (!imu_.empty() && imu_.begin()->first <= t) {
-    const GpsNanos time = imu_.begin()->first;
-    out.emplace_back(std::move(imu_.begin()->second));
-    imu_.erase(imu_.begin());
-    last_released_imu_ = time;
+  for (;;) {
+    const bool imu = !imu_.empty() && imu_.begin()->first <= t;
+    const bool odometry = !odometry_.empty() && odometry_.begin()->first <= t;
+    if (!imu && !odometry) break;
+    GpsNanos time;
+    if (imu && (!odometry || imu_.begin()->first <= odometry_.begin()->first)) {
+      time = imu_.begin()->first;
+      out.emplace_back(std::move(imu_.begin()->second));
+      imu_.erase(imu_.begin());
+      last_released_imu_ = time;
+    } else {
+      time = odometry_.begin()->first;
+      out.emplace_back(std::move(odometry_.begin()->second));
+      odometry_.erase(odometry_.begin());
+      last_released_odometry_ = time;
+    }
     if (!processed_until_ || time > *processed_until_) processed_until_ = time;
   }
 }
@@ -89,17 +116,21 @@ void TimeAligner::release(WallClock::time_point now, bool holds_may_expire, bool
     pending_.erase(it);
   }
   if (flush) {
-    if (!imu_.empty()) releaseImuUpTo(imu_.rbegin()->first, out);
+    releaseImuUpTo(std::numeric_limits<GpsNanos>::max(), out);
     return;
   }
-  if (newest_imu_ && !imu_.empty()) {
-    // Out of the reorder buffer once reorder_window_s older than the newest sample; never past
-    // an epoch still waiting (the samples after it must follow it).
-    GpsNanos limit = *newest_imu_ - fromSeconds(options_.reorder_window_s);
+  if ((newest_imu_ && !imu_.empty()) || (newest_odometry_ && !odometry_.empty())) {
+    // Out of the reorder buffer once reorder_window_s older than the newest sample of every
+    // stream the vehicle sends; never past an epoch still waiting (the samples after it must
+    // follow it).
+    GpsNanos limit = std::numeric_limits<GpsNanos>::max();
+    if (newest_imu_) limit = std::min(limit, *newest_imu_ - fromSeconds(options_.reorder_window_s));
+    if (newest_odometry_) limit = std::min(limit, *newest_odometry_ - fromSeconds(options_.reorder_window_s));
     if (!pending_.empty()) limit = std::min(limit, pending_.begin()->first);
     releaseImuUpTo(limit, out);
   }
   while (imu_.size() > options_.max_buffered_imu) releaseImuUpTo(imu_.begin()->first, out);
+  while (odometry_.size() > options_.max_buffered_imu) releaseImuUpTo(odometry_.begin()->first, out);
 }
 
 std::optional<WallClock::time_point> TimeAligner::nextHoldExpiry() const {
@@ -123,6 +154,9 @@ void TimeAligner::reset() {
   processed_until_.reset();
   last_released_imu_.reset();
   newest_imu_.reset();
+  odometry_.clear();
+  last_released_odometry_.reset();
+  newest_odometry_.reset();
   first_seen_.reset();
   last_imu_arrival_.reset();
   pending_.clear();

@@ -56,6 +56,10 @@ std::optional<Refusal> VehicleSession::addImu(const SequencedImu& imu, WallClock
   return aligner_.addImu(imu, now);
 }
 
+std::optional<Refusal> VehicleSession::addOdometry(const SequencedOdometry& odometry, WallClock::time_point now) {
+  return aligner_.addOdometry(odometry, now);
+}
+
 std::optional<Refusal> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
   return aligner_.addEpoch(std::move(epoch), now);
 }
@@ -67,6 +71,8 @@ SessionStep VehicleSession::step(WallClock::time_point now, bool holds_may_expir
   for (const AlignedSample& item : released) {
     if (const auto* imu = std::get_if<SequencedImu>(&item)) {
       feedImu(*imu, step);
+    } else if (const auto* odometry = std::get_if<SequencedOdometry>(&item)) {
+      feedOdometry(*odometry, step);
     } else {
       feedEpoch(std::get<GnssEpoch>(item), step);
     }
@@ -74,16 +80,29 @@ SessionStep VehicleSession::step(WallClock::time_point now, bool holds_may_expir
   return step;
 }
 
-void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
+template <class Add>
+std::optional<std::string> VehicleSession::feedAll(Add add) {
   std::optional<std::string> refused;
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     if (!s.estimator) continue;
     std::string why;
-    if (!s.estimator->addImu(imu.sample, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
+    if (!add(*s.estimator, &why) && !refused) refused = fmt::format("{}: {}", estimatorName(kind), why);
   }
+  return refused;
+}
+
+void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
+  const auto refused = feedAll([&](Estimator& e, std::string* why) { return e.addImu(imu.sample, why); });
   if (refused) {
     step.imu_rejections.push_back({imu.seq, imu.sample.time, {RefusalCode::RejectedByModel, *refused}});
+  }
+}
+
+void VehicleSession::feedOdometry(const SequencedOdometry& odometry, SessionStep& step) {
+  const auto refused = feedAll([&](Estimator& e, std::string* why) { return e.addOdometry(odometry.sample, why); });
+  if (refused) {
+    step.odometry_rejections.push_back({odometry.seq, odometry.sample.time, {RefusalCode::RejectedByModel, *refused}});
   }
 }
 

@@ -66,7 +66,7 @@ def ubx_seeds():
 
 def wire_seeds():
     rnd = random.Random(71)
-    names = ["imu", "pseudoranges", "fix", "estimate", "final_state", "residuals", "status"]
+    names = ["imu", "pseudoranges", "fix", "estimate", "final_state", "residuals", "status", "odometry"]
     return {n: bytes([k]) + bytes(rnd.getrandbits(8) for _ in range(600)) for k, n in enumerate(names)}
 
 

@@ -197,50 +197,6 @@ TEST(Conversions, OdometryRoundTripIsBitExactWithAndWithoutBodyVelocity) {
   }
 }
 
-TEST(Conversions, InvalidOdometryIsRejectedNamingTheField) {
-  OdometrySample odometry;
-  odometry.speed_variance = 0.01;
-  odometry.yaw_rate_variance = 1e-4;
-  odometry.body_velocity = Vec3::Zero();
-  {
-    auto wire = toWire(odometry, "car", 0);
-    wire->speed_mps = kNaN;
-    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "speed_mps = nan");
-  }
-  {
-    auto wire = toWire(odometry, "car", 0);
-    wire->yaw_rate_rps = std::numeric_limits<double>::infinity();
-    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "yaw_rate_rps = inf");
-  }
-  {
-    auto wire = toWire(odometry, "car", 0);
-    wire->speed_variance = 0;
-    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "speed_variance = 0");
-  }
-  {
-    auto wire = toWire(odometry, "car", 0);
-    wire->yaw_rate_variance = -1e-6;
-    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "yaw_rate_variance = -1e-06");
-  }
-  {
-    auto wire = toWire(odometry, "car", 0);
-    wire->body_velocity[2] = kNaN;
-    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "body_velocity[2] = nan");
-  }
-  {
-    // The velocity is not read when it is not flagged as present.
-    auto wire = toWire(odometry, "car", 0);
-    wire->has_body_velocity = false;
-    wire->body_velocity[2] = kNaN;
-    EXPECT_TRUE(fromWire(*wire).ok());
-  }
-  {
-    auto wire = toWire(odometry, "car", 0);
-    wire->vehicle_id[0] = '\0';
-    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID, "vehicle_id is empty");
-  }
-}
-
 // ---- what cannot go on the wire -------------------------------------------------------------
 
 TEST(Conversions, ToWireRefusesVehicleIdsTheWireCannotCarry) {
@@ -394,6 +350,50 @@ TEST(Conversions, InvalidPositionFixIsRejectedNamingTheField) {
     auto wire = toWire(fix, "car", 0);
     wire->num_satellites = -4;
     expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "num_satellites = -4");
+  }
+}
+
+TEST(Conversions, InvalidOdometryIsRejectedNamingTheField) {
+  OdometrySample odometry;
+  odometry.speed_variance = 0.01;
+  odometry.yaw_rate_variance = 1e-4;
+  odometry.body_velocity = Vec3::Zero();
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->speed_mps = kNaN;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "speed_mps = nan");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->yaw_rate_rps = std::numeric_limits<double>::infinity();
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "yaw_rate_rps = inf");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->speed_variance = 0;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "speed_variance = 0");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->yaw_rate_variance = -1e-6;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "yaw_rate_variance = -1e-06");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->body_velocity[2] = kNaN;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "body_velocity[2] = nan");
+  }
+  {
+    // The velocity is not read when it is not flagged as present.
+    auto wire = toWire(odometry, "car", 0);
+    wire->has_body_velocity = false;
+    wire->body_velocity[2] = kNaN;
+    EXPECT_TRUE(fromWire(*wire).ok());
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->vehicle_id[0] = '\0';
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID, "vehicle_id is empty");
   }
 }
 

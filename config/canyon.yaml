@@ -36,14 +36,6 @@ gnss:
     a: 32
     min_elevation_deg: 5      # elevations below are clamped here in f (keeps 1/sin^2 finite)
 
-odometry:                     # vehicle odometry (docs/models.md, "Odometry")
-  enabled: true               # false: odometry samples are accepted and ignored
-  max_age_s: 0.2              # a speed older than this at an epoch is not used
-  max_gap_s: 0.5              # a longer stretch without samples drops that interval's yaw-rate factor
-  min_speed: 1.0              # m/s, below it the velocity direction is not used (no yaw-rate factor)
-  non_holonomic: false        # constrain the lateral (with an AHRS heading) and vertical velocity to the odometer's
-  non_holonomic_sigma: 0.1    # m/s
-
 imu:
   max_gap_s: 0.1              # a longer stretch without IMU samples falls back to constant velocity
   noise:                      # raw IMU for the strapdown INS; defaults: a consumer MEMS IMU

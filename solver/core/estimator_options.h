@@ -41,17 +41,6 @@ struct GnssNoise {
   RobustLoss fix_loss;
 };
 
-// Vehicle odometry (docs/models.md, "Odometry"): each GNSS epoch takes the newest speed and the
-// yaw rate integrated since the previous epoch.
-struct OdometryOptions {
-  bool enabled = true;               // false: odometry samples are accepted and ignored
-  double max_age_s = 0.2;            // s, a speed older than this at an epoch is not used
-  double max_gap_s = 0.5;            // s, a longer stretch without samples drops that interval's turn
-  double min_speed = 1.0;            // m/s, below it the velocity has no usable direction (no yaw-rate factor)
-  bool non_holonomic = false;        // constrain the vehicle's lateral and vertical velocity
-  double non_holonomic_sigma = 0.1;  // m/s
-};
-
 enum class LinearSolverKind { Cholesky, QR };
 
 // Reference: re-solve the window from scratch each epoch (WindowSmoother). Incremental: keep the
@@ -90,7 +79,6 @@ struct EstimatorOptions {
   ins::ImuNoise imu_noise;
   std::map<std::string, ins::ImuNoise> vehicle_imu_noise;
   const ins::ImuNoise& imuNoiseFor(const std::string& vehicle) const;
-  OdometryOptions odometry;
   SmootherOptions smoother;
   double retention_s = 600.0;        // s of marginalised history kept so the window can grow back
 };

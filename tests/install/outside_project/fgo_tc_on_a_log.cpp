@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       if (const auto* imu = std::get_if<canyon::ImuSample>(&record)) fgo->addImu(*imu);
       if (const auto* epoch = std::get_if<canyon::PseudorangeEpoch>(&record)) {
         const canyon::EpochResult result = fgo->addPseudoranges(*epoch);
-        if (!result.accepted) continue;
+        if (!result.accepted()) continue;
         const canyon::VecX& x = result.newest.state;
         std::printf("%lld,%.17g,%.17g,%.17g\n", static_cast<long long>(result.newest.time), x[0], x[1], x[2]);
       }

@@ -25,7 +25,14 @@ gnss:
   s_uere: 10                  # m, (11): R = (HDOP * s_UERE)^2 I
   use_fix_covariance: false   # true: a fix's own covariance replaces (11) when it has one
   min_elevation_deg: 0        # pseudoranges below are not used
-  pseudorange_loss: {kind: none, scale: 1.345}   # none | huber | cauchy, scale in sigma units
+  pseudorange_loss: {kind: none, scale: 1.345}   # none | huber | cauchy | mixture, scale in sigma units
+  pseudorange_mixture:        # kind mixture: self-tuning max-mixture per constellation (docs/models.md)
+    max_components: 3         # BIC chooses 1..max_components from the residuals
+    fit_window_s: 60          # s of whitened residuals each fit uses
+    min_samples: 40           # residuals of a constellation before the first fit (Gaussian until then)
+    min_sigma: 0.3            # sigma units: floor on every component's sigma
+    core_min_share: 0.2       # the LOS core: least-mean component holding at least this share
+    em_iterations: 200        # EM iterations per fit
   fix_loss: {kind: none, scale: 1.345}
   weighting:                  # (17) with Table 1, as a variance factor: sigma^2 = sigma0^2 f(el, C/N0)
     enabled: true
@@ -35,6 +42,12 @@ gnss:
     A: 30
     a: 32
     min_elevation_deg: 5      # elevations below are clamped here in f (keeps 1/sin^2 finite)
+
+ekf_consistency:              # EKF innovation chi-square test with RAIM-style exclusion
+  enabled: false
+  false_alarm: 1.0e-3         # probability that a consistent epoch fails the test
+  max_exclusions: 6           # measurements excluded per epoch at most, worst first
+  min_remaining: 5            # never fewer measurements than this
 
 imu:
   max_gap_s: 0.1              # a longer stretch without IMU samples falls back to constant velocity
@@ -52,3 +65,7 @@ smoother:
   refactor_every: 500         # updates between full refactorisations while states leave the window
   wildfire_threshold: 1.0e-5  # back-substitution stops where the solution moves by less (0: full)
   reweight_tolerance: 1.0e-4  # relative change of a robust weight that re-enters its factor
+  # Both backends: graduated non-convexity for robust factors (start widened, narrow per iteration)
+  graduated_non_convexity: false
+  gnc_initial_widening: 8     # a new robust factor's loss scale (a mixture's sigmas) starts this wide
+  gnc_step: 2                 # and narrows by this factor per iteration down to the loss itself

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "clients/eval/residual_samples.h"
-#include "solver/evaluation/gaussian_mixture.h"
+#include "solver/core/gaussian_mixture.h"
 #include "solver/evaluation/histogram.h"
 
 namespace canyon {

@@ -125,6 +125,8 @@ int main(int argc, char** argv) {
     if (isFactorGraph(r.kind)) smoothed.push_back(evaluateRun(r, run.truth, EstimateKind::Smoothed, fixed_only, label));
   }
   std::cout << formatComparison("Real-time estimates (newest state at each epoch), 2D error in ENU:", realtime) << "\n";
+  for (const EstimatorRun& r : run.runs)
+    if (isFactorGraph(r.kind) && !r.iterations.empty()) std::cout << iterationReport(r) << "\n";
   if (!smoothed.empty())
     std::cout << formatComparison("Smoothed FGO estimates (each state's final value), 2D error in ENU:", smoothed)
               << "\n";

@@ -79,15 +79,29 @@ class Section {
   std::map<std::string, bool> known_;
 };
 
-void readLoss(Section& parent, const std::string& key, RobustLoss& loss, const std::string& source) {
+// allow_mixture: the self-tuning mixture is for scalar factors (pseudoranges) only.
+void readLoss(Section& parent, const std::string& key, RobustLoss& loss, const std::string& source,
+              bool allow_mixture) {
   Section s(parent.child(key), parent.path() + key + ".", source);
   const std::string kind = s.text("kind");
   if (!kind.empty()) {
     const auto k = parseLossKind(kind);
-    if (!k) s.fail(s.path() + "kind", "must be none, huber or cauchy");
+    if (!k || (*k == LossKind::Mixture && !allow_mixture))
+      s.fail(s.path() + "kind", allow_mixture ? "must be none, huber, cauchy or mixture" : "must be none, huber or cauchy");
     loss.kind = *k;
   }
   s.number("scale", loss.scale, 1.0, true);
+}
+
+void readMixture(Section& parent, MixtureModelOptions& m, const std::string& source) {
+  Section s(parent.child("pseudorange_mixture"), parent.path() + "pseudorange_mixture.", source);
+  s.integer("max_components", m.max_components);
+  s.number("fit_window_s", m.fit_window_s, 1.0, true);
+  s.integer("min_samples", m.min_samples);
+  s.number("min_sigma", m.min_sigma, 1.0, true);
+  s.number("core_min_share", m.core_min_share, 1.0, true);
+  if (m.core_min_share > 1) s.fail(s.path() + "core_min_share", "must be at most 1");
+  s.integer("em_iterations", m.em_iterations);
 }
 
 }  // namespace
@@ -127,8 +141,9 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     s.number("s_uere", o.gnss.s_uere, 1.0, true);
     s.boolean("use_fix_covariance", o.gnss.use_fix_covariance);
     s.number("min_elevation_deg", o.gnss.min_elevation, kDeg);
-    readLoss(s, "pseudorange_loss", o.gnss.pseudorange_loss, source);
-    readLoss(s, "fix_loss", o.gnss.fix_loss, source);
+    readLoss(s, "pseudorange_loss", o.gnss.pseudorange_loss, source, true);
+    readLoss(s, "fix_loss", o.gnss.fix_loss, source, false);
+    readMixture(s, o.gnss.pseudorange_mixture, source);
     Section w(s.child("weighting"), "gnss.weighting.", source);
     w.boolean("enabled", o.gnss.pseudorange.enabled);
     w.number("sigma0", o.gnss.pseudorange.sigma0, 1.0, true);
@@ -137,6 +152,14 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     w.number("A", o.gnss.pseudorange.A, 1.0, true);
     w.number("a", o.gnss.pseudorange.a, 1.0, true);
     w.number("min_elevation_deg", o.gnss.pseudorange.min_elevation, kDeg, true);
+  }
+  {
+    Section s(top.child("ekf_consistency"), "ekf_consistency.", source);
+    s.boolean("enabled", o.ekf_consistency.enabled);
+    s.number("false_alarm", o.ekf_consistency.false_alarm, 1.0, true);
+    if (o.ekf_consistency.false_alarm >= 1) s.fail("ekf_consistency.false_alarm", "must be a probability below 1");
+    s.integer("max_exclusions", o.ekf_consistency.max_exclusions);
+    s.integer("min_remaining", o.ekf_consistency.min_remaining);
   }
   {
     Section s(top.child("imu"), "imu.", source);
@@ -165,6 +188,11 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     s.number("wildfire_threshold", o.smoother.wildfire_threshold);
     if (o.smoother.wildfire_threshold < 0) s.fail("smoother.wildfire_threshold", "must be >= 0 (0: full back-substitution)");
     s.number("reweight_tolerance", o.smoother.reweight_tolerance, 1.0, true);
+    s.boolean("graduated_non_convexity", o.smoother.graduated_non_convexity);
+    s.number("gnc_initial_widening", o.smoother.gnc_initial_widening, 1.0, true);
+    if (o.smoother.gnc_initial_widening < 1) s.fail("smoother.gnc_initial_widening", "must be at least 1");
+    s.number("gnc_step", o.smoother.gnc_step, 1.0, true);
+    if (!(o.smoother.gnc_step > 1)) s.fail("smoother.gnc_step", "must be greater than 1");
     const std::string solver = s.text("linear_solver");
     if (solver == "qr") o.smoother.linear_solver = LinearSolverKind::QR;
     else if (solver == "cholesky" || solver.empty()) o.smoother.linear_solver = LinearSolverKind::Cholesky;

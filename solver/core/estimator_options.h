@@ -30,13 +30,35 @@ struct InitialUncertainty {
   double clock_drift_sigma = 100.0;    // m/s
 };
 
+// The self-tuning pseudorange error model (pseudorange_loss kind mixture; docs/models.md).
+struct MixtureModelOptions {
+  int max_components = 3;       // BIC chooses 1..max_components per constellation
+  double fit_window_s = 60;     // s of residuals the mixture is fitted to
+  int min_samples = 40;         // residuals of a constellation before the first fit (Gaussian until then)
+  double min_sigma = 0.3;       // sigma units: floor on every component's sigma
+  double core_min_share = 0.2;  // the core (zero-mean LOS) component holds at least this share
+  int em_iterations = 200;      // EM iterations per fit and number of components
+};
+
 struct GnssNoise {
   double s_uere = 10.0;                  // m, user-equivalent range error of (11)
   bool use_fix_covariance = false;       // true: a fix's own covariance replaces (11) when present
   ElevationCn0Weighting pseudorange;     // (17) as a variance factor
   double min_elevation = 0.0;            // rad, pseudoranges below are not used
   RobustLoss pseudorange_loss;           // none by default, as in the paper
+  MixtureModelOptions pseudorange_mixture;  // used when pseudorange_loss.kind is mixture
   RobustLoss fix_loss;
+};
+
+// The EKFs' front line against NLOS (docs/models.md, "Consistency checks"): the whitened
+// innovations of an update are tested against chi-square at false_alarm; while the test fails and
+// more than min_remaining measurements remain, the one with the largest normalised residual
+// is excluded and the test repeated (RAIM-style, at most max_exclusions per epoch).
+struct ConsistencyCheck {
+  bool enabled = false;
+  double false_alarm = 1e-3;  // probability that a consistent epoch fails the test
+  int max_exclusions = 6;
+  int min_remaining = 5;      // a position, a clock and one redundant measurement
 };
 
 enum class LinearSolverKind { Cholesky, QR };
@@ -65,6 +87,13 @@ struct SmootherOptions {
   int refactor_every = 500;            // updates between full refactorisations while states leave (memory reclaimed)
   double wildfire_threshold = 1e-5;    // back-substitution stops where the solution moves by less (0: full)
   double reweight_tolerance = 1e-4;    // relative change of a robust weight that re-enters its factor
+
+  // Graduated non-convexity (both backends): a robust factor new in an update starts with its loss
+  // widened by gnc_initial_widening (scale, or a mixture's sigmas), narrowed by gnc_step per
+  // iteration down to the loss itself; the update cannot end converged before that.
+  bool graduated_non_convexity = false;
+  double gnc_initial_widening = 8.0;
+  double gnc_step = 2.0;
 };
 
 struct EstimatorOptions {
@@ -73,6 +102,7 @@ struct EstimatorOptions {
   GnssNoise gnss;
   ImuIntegrationOptions imu;
   bool use_imu = true;               // false: constant-velocity motion model only
+  ConsistencyCheck ekf_consistency;  // the EKFs' innovation test and exclusion
   SmootherOptions smoother;
   double retention_s = 600.0;        // s of marginalised history kept so the window can grow back
 };

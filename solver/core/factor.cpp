@@ -1,31 +1,71 @@
 #include "solver/core/factor.h"
 
+#include "solver/core/loss_cost.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <stdexcept>
+#include <string>
 
 namespace canyon {
 
 Factor::Factor(std::vector<StateKey> keys, MatX sqrt_information)
     : keys_(std::move(keys)), sqrt_information_(std::move(sqrt_information)) {}
 
+void Factor::setLoss(const RobustLoss& loss) {
+  if (loss.kind == LossKind::Mixture) {
+    if (!loss.mixture || loss.mixture->empty())
+      throw std::invalid_argument(std::string(type()) + " factor: a mixture loss needs at least one component");
+    if (residualDimension() != 1)
+      throw std::invalid_argument(std::string(type()) + " factor: a mixture loss needs a scalar residual, not " +
+                                  std::to_string(residualDimension()) + " rows");
+  }
+  loss_ = loss;
+}
+
+namespace {
+void applyWeighting(const MatX& sqrt_information, const RobustWeighting& w, VecX& whitened, Linearization& out) {
+  out.whitened_norm = whitened.norm();
+  out.weight = w.weight;
+  out.offset = w.offset;
+  const double sw = std::sqrt(w.weight);
+  if (w.offset != 0.0) whitened.array() -= w.offset;
+  out.residual = sw * whitened;
+  for (MatX& j : out.jacobians) j = sw * (sqrt_information * j);
+}
+}  // namespace
+
 Linearization Factor::linearize(const std::vector<const VecX*>& states) const {
   Linearization out;
   VecX error;
   evaluate(states, error, &out.jacobians);
   VecX whitened = sqrt_information_ * error;
-  out.whitened_norm = whitened.norm();
-  out.weight = loss_.weight(out.whitened_norm);
-  const double sw = std::sqrt(out.weight);
-  out.residual = sw * whitened;
-  for (MatX& j : out.jacobians) j = sw * (sqrt_information_ * j);
+  applyWeighting(sqrt_information_, loss_.weighting(lossArgument(loss_, whitened)), whitened, out);
   return out;
+}
+
+Linearization Factor::linearizeWith(const std::vector<const VecX*>& states, const RobustWeighting& weighting) const {
+  Linearization out;
+  VecX error;
+  evaluate(states, error, &out.jacobians);
+  VecX whitened = sqrt_information_ * error;
+  applyWeighting(sqrt_information_, weighting, whitened, out);
+  return out;
+}
+
+RobustWeighting Factor::robustWeighting(const std::vector<const VecX*>& states, const RobustLoss* loss) const {
+  const RobustLoss& l = loss ? *loss : loss_;
+  if (l.kind == LossKind::None) return {};
+  VecX error;
+  evaluate(states, error, nullptr);
+  const VecX whitened = sqrt_information_ * error;
+  return l.weighting(lossArgument(l, whitened));
 }
 
 double Factor::cost(const std::vector<const VecX*>& states) const {
   VecX error;
   evaluate(states, error, nullptr);
-  return loss_.cost((sqrt_information_ * error).norm());
+  return loss_.cost(lossArgument(loss_, sqrt_information_ * error));
 }
 
 MatX sqrtInformationFromCovariance(const MatX& covariance) {

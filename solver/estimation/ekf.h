@@ -5,6 +5,7 @@
 // uses, so EKF and FGO differ only in how they solve.
 #include <vector>
 
+#include "solver/core/estimator_options.h"
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
 
@@ -13,6 +14,7 @@ namespace canyon {
 struct EkfUpdateSummary {
   int measurements = 0;   // scalar rows used
   double innovation_chi2 = 0;  // r^T S^-1 r with whitened innovations
+  int excluded = 0;       // measurements left out by the consistency check
   bool ok = false;
 };
 
@@ -22,7 +24,8 @@ class Ekf {
   bool initialized() const { return mean_.size() > 0; }
   void predict(const ProcessModel& model);
   // Factors must each refer to one state (the current one); they are linearised at the current mean.
-  EkfUpdateSummary update(const std::vector<FactorPtr>& measurements);
+  // With the check enabled, measurements whose innovations fail it are excluded first.
+  EkfUpdateSummary update(const std::vector<FactorPtr>& measurements, const ConsistencyCheck& check = {});
 
   const VecX& mean() const { return mean_; }
   const MatX& covariance() const { return covariance_; }

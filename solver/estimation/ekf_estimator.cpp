@@ -11,10 +11,11 @@ void EkfEstimator::initializeState(StateKey key, GpsNanos time, const VecX& mean
 void EkfEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                                 const std::vector<FactorPtr>& measurements, EpochResult& result) {
   if (transition) ekf_.predict(*transition);
-  const EkfUpdateSummary s = ekf_.update(measurements);
+  const EkfUpdateSummary s = ekf_.update(measurements, options().ekf_consistency);
   key_ = key;
   time_ = time;
   result.iterations = 1;
+  result.excluded = s.excluded;
   if (!s.ok) result.reason = "innovation covariance not positive definite; update skipped";
   result.newest = current();
   result.window = {result.newest};

@@ -1,5 +1,6 @@
 #include "solver/estimation/estimator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -32,6 +33,10 @@ std::optional<EstimatorKind> parseEstimatorKind(std::string_view name) {
   for (EstimatorKind k : kAllEstimators)
     if (estimatorName(k) == name) return k;
   return std::nullopt;
+}
+
+Estimator::Estimator(EstimatorKind kind, const EstimatorOptions& options) : kind_(kind), options_(options) {
+  if (options_.gnss.pseudorange_loss.kind == LossKind::Mixture) mixture_.emplace(options_.gnss.pseudorange_mixture);
 }
 
 std::unique_ptr<Estimator> Estimator::create(EstimatorKind kind, const EstimatorOptions& options) {
@@ -86,7 +91,7 @@ std::vector<FactorPtr> Estimator::pseudorangeFactors(const PseudorangeEpoch& epo
     if (elevation < options_.gnss.min_elevation) { ++skipped_low; continue; }
     const double variance = pseudorangeVariance(elevation, obs.cn0, options_.gnss.pseudorange);
     auto f = std::make_shared<PseudorangeFactor>(key, obs, variance);
-    f->setLoss(options_.gnss.pseudorange_loss);
+    f->setLoss(mixture_ ? mixture_->lossFor(obs.system) : options_.gnss.pseudorange_loss);
     out.push_back(std::move(f));
   }
   if (out.empty() && why)
@@ -102,8 +107,8 @@ EpochResiduals Estimator::residualsAt(const VecX& state, const std::vector<Facto
   for (const FactorPtr& f : factors) {
     f->evaluate({&state}, error, nullptr);
     if (auto* pr = dynamic_cast<const PseudorangeFactor*>(f.get())) {
-      const double s = (f->sqrtInformation() * error).norm();
-      r.satellites.push_back({pr->observation().system, pr->observation().prn, -error(0), pr->sigma(), f->loss().weight(s)});
+      r.satellites.push_back(
+          {pr->observation().system, pr->observation().prn, -error(0), pr->sigma(), f->robustWeighting({&state}).weight});
       sum += -error(0);
     } else if (dynamic_cast<const PositionFixFactor*>(f.get())) {
       r.fix = -error.head<3>();
@@ -156,6 +161,12 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
     result.used_imu = transition->used_imu;
   }
   processEpoch(key, time, transition, factors, result);
+  if (mixture_) {
+    // At the real-time estimate: residuals the model has not yet pulled in (a smoothed estimate
+    // is partly the model's own doing, and fitting to it narrows the model on itself).
+    mixture_->setEpoch(time, result.newest.state, factors);
+    mixture_->refit();
+  }
   last_epoch_time_ = time;
   pruneImu(imuNeededFrom());
   result.accepted = true;

@@ -16,6 +16,7 @@
 #include "solver/core/estimator_options.h"
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
+#include "solver/estimation/self_tuning_mixture.h"
 #include "solver/measurements.h"
 #include "solver/window.h"
 
@@ -66,6 +67,8 @@ struct EpochResult {
   std::vector<StateEstimate> departed; // FGO: states that left the window in this epoch (final)
   EpochResiduals residuals;
   int iterations = 0;
+  bool converged = true;               // FGO: the update ended converged (SmootherSummary::termination)
+  int excluded = 0;                    // EKF: measurements the consistency check left out
   int rank_deficiency = 0;
   bool used_imu = false;
   double seconds = 0;                  // processing time of this epoch
@@ -98,7 +101,7 @@ class Estimator {
   virtual std::vector<StateEstimate> heldStates() const = 0;
 
  protected:
-  Estimator(EstimatorKind kind, const EstimatorOptions& options) : kind_(kind), options_(options) {}
+  Estimator(EstimatorKind kind, const EstimatorOptions& options);
 
   virtual void initializeState(StateKey key, GpsNanos time, const VecX& mean, const VecX& sigmas) = 0;
   // Adds the state `key` at `time` (predicted from the newest state unless this is the first),
@@ -138,6 +141,7 @@ class Estimator {
   bool initialized_ = false;
   GpsNanos last_epoch_time_ = 0;
   std::vector<ImuSample> imu_;
+  std::optional<SelfTuningMixture> mixture_;  // pseudorange_loss kind mixture
 };
 
 }  // namespace canyon

@@ -165,6 +165,7 @@ bool FgoEstimator::insertEpoch(GpsNanos time, const std::vector<FactorPtr>& meas
 MatX FgoEstimator::solveAndReport(EpochResult& result) {
   const SmootherSummary s = smoother_->update();
   result.iterations = s.iterations;
+  result.converged = s.converged() || s.termination == SmootherTermination::NoStates;
   result.rank_deficiency = s.rank_deficiency;
   if (!s.error.empty()) result.reason = s.error;
   for (const DepartedState& d : smoother_->takeDeparted()) {

@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "solver/core/loss_cost.h"
 #include "solver/factors/marginal_prior_factor.h"
 #include "solver/sparse/sparse_least_squares.h"
 
@@ -28,6 +29,8 @@ void WindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial) 
 void WindowSmoother::addFactor(FactorPtr factor) {
   for (StateKey k : factor->keys())
     if (!states_.count(k)) throw std::invalid_argument("factor refers to a state outside the window");
+  if (options_.graduated_non_convexity && factor->loss().kind != LossKind::None && options_.gnc_initial_widening > 1)
+    widening_[factor.get()] = options_.gnc_initial_widening;
   factors_.push_back(std::move(factor));
 }
 
@@ -46,6 +49,7 @@ void WindowSmoother::insertState(StateKey key, GpsNanos time, const VecX& initia
 void WindowSmoother::removeFactor(const FactorPtr& factor) {
   const auto it = std::find(factors_.begin(), factors_.end(), factor);
   if (it == factors_.end()) throw std::invalid_argument("the factor to remove is not active");
+  widening_.erase(it->get());
   factors_.erase(it);
 }
 
@@ -63,14 +67,29 @@ std::vector<const VecX*> WindowSmoother::statesOf(const Factor& f, const std::ma
 
 double WindowSmoother::costAt(const std::map<StateKey, Slot>& states) const {
   double c = 0;
-  for (const FactorPtr& f : factors_) c += f->cost(statesOf(*f, states));
+  for (const FactorPtr& f : factors_) {
+    // A loss still widened (graduated non-convexity) is the one the step was solved with.
+    const auto w = widening_.find(f.get());
+    c += w == widening_.end() ? f->cost(statesOf(*f, states)) : costUnder(*f, statesOf(*f, states), f->loss().widened(w->second));
+  }
   return c;
 }
 
 double WindowSmoother::cost() const { return costAt(states_); }
 
+void WindowSmoother::narrowWidenedLosses() {
+  for (auto it = widening_.begin(); it != widening_.end();) {
+    it->second = std::max(1.0, it->second / options_.gnc_step);
+    it = it->second > 1 ? std::next(it) : widening_.erase(it);
+  }
+}
+
 Linearization WindowSmoother::linearizeFactor(const FactorPtr& f) {
   const std::vector<const VecX*> x = statesOf(*f, states_);
+  if (const auto w = widening_.find(f.get()); w != widening_.end()) {
+    const RobustLoss wide = f->loss().widened(w->second);
+    return f->linearizeWith(x, f->robustWeighting(x, &wide));
+  }
   if (options_.relinearize_every_iteration) return f->linearize(x);
   auto it = linearizations_.find(f.get());
   bool fresh = it == linearizations_.end();
@@ -137,7 +156,10 @@ void WindowSmoother::marginalizeOldest() {
     m.prior = std::make_shared<MarginalPriorFactor>(keys, x0, schur, grad);
     factors_.push_back(m.prior);
   }
-  for (const FactorPtr& f : m.consumed) linearizations_.erase(f.get());
+  for (const FactorPtr& f : m.consumed) {
+    linearizations_.erase(f.get());
+    widening_.erase(f.get());
+  }
   departed_.push_back({oldest, m.slot.time, m.slot.value});
   states_.erase(states_.begin());
   history_.push_back(std::move(m));
@@ -219,7 +241,16 @@ SmootherSummary WindowSmoother::update() {
       states_ = std::move(candidate);
       current = next;
       lambda /= 10;
-      if (dx.lpNorm<Eigen::Infinity>() < options_.step_tolerance) { summary.termination = SmootherTermination::Converged; break; }
+      // Not converged while a loss is still widened: the narrower problem has its own optimum.
+      const bool narrowing = !widening_.empty();
+      if (narrowing) {
+        narrowWidenedLosses();
+        current = costAt(states_);  // the narrower problem's cost
+      }
+      if (!narrowing && dx.lpNorm<Eigen::Infinity>() < options_.step_tolerance) {
+        summary.termination = SmootherTermination::Converged;
+        break;
+      }
     } else {
       lambda = std::max(lambda * 10, 1e-6);  // reject the step and damp more
       if (lambda > 1e8) { summary.termination = SmootherTermination::NoProgress; break; }

@@ -67,6 +67,8 @@ class WindowSmoother final : public Smoother {
   // Jacobians when no state of the factor left relinearize_threshold (relinearize_every_iteration off).
   Linearization linearizeFactor(const FactorPtr& f);
   double costAt(const std::map<StateKey, Slot>& states) const;
+  // One step of graduated non-convexity: every widened loss narrows by gnc_step.
+  void narrowWidenedLosses();
 
   SmootherOptions options_;
   double retention_s_;
@@ -76,6 +78,7 @@ class WindowSmoother final : public Smoother {
   std::vector<DepartedState> departed_;
   struct CachedLinearization { Linearization lin; std::vector<VecX> point; };
   std::map<const Factor*, CachedLinearization> linearizations_;
+  std::map<const Factor*, double> widening_;  // graduated non-convexity: robust losses still widened
 };
 
 }  // namespace canyon

@@ -3,7 +3,7 @@
 // can be drawn over the bars (the blue curves of the paper's Figs. 10-12).
 #include <vector>
 
-#include "solver/evaluation/gaussian_mixture.h"
+#include "solver/core/gaussian_mixture.h"
 
 namespace canyon {
 

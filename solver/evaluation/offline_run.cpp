@@ -1,5 +1,9 @@
 #include "solver/evaluation/offline_run.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
 #include <chrono>
 #include <memory>
 
@@ -11,6 +15,18 @@ const EstimatorRun* OfflineRun::find(EstimatorKind k) const {
   for (const EstimatorRun& r : runs)
     if (r.kind == k) return &r;
   return nullptr;
+}
+
+std::string iterationReport(const EstimatorRun& run) {
+  std::vector<int> sorted = run.iterations;
+  if (sorted.empty()) return fmt::format("{}: no epochs", estimatorName(run.kind));
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  for (int i : sorted) sum += i;
+  const auto at = [&](double q) { return sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+  return fmt::format("{}: iterations per epoch mean {:.2f}, median {}, p99 {}, max {}; {} of {} epochs not converged",
+                     estimatorName(run.kind), sum / static_cast<double>(sorted.size()), at(0.5), at(0.99),
+                     sorted.back(), run.unconverged, sorted.size());
 }
 
 std::vector<TimedPosition> positionsOf(const std::vector<StateEstimate>& estimates) {
@@ -42,6 +58,8 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     ++run.epochs;
     run.realtime.push_back(r.newest);
     run.residuals.push_back(r.residuals);
+    run.iterations.push_back(r.iterations);
+    if (!r.converged) ++run.unconverged;
     for (const StateEstimate& d : r.departed) run.smoothed.push_back(d);
     if (observer) observer(run.kind, r);
   };

@@ -22,6 +22,8 @@ struct EstimatorRun {
   std::vector<StateEstimate> smoothed;    // final estimate of every state (FGO); equals realtime for the EKF
   std::vector<EpochResiduals> residuals;  // at the real-time estimate, one per processed epoch
   std::vector<std::string> refused;       // reasons of epochs that were not processed
+  std::vector<int> iterations;            // solver iterations of each processed epoch
+  int unconverged = 0;                    // epochs whose update ended without converging (FGO)
   double seconds = 0;                     // processing time of all epochs (IMU buffering included)
   int epochs = 0;
 };
@@ -50,6 +52,10 @@ using EpochObserver = std::function<void(EstimatorKind, const EpochResult&)>;
 
 OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOptions& options,
                       const OfflineRunOptions& run_options, const EpochObserver& observer = {});
+
+// One line on how the run's updates converged: iterations per epoch (mean, median, 99th
+// percentile, max) and how many epochs ended without converging.
+std::string iterationReport(const EstimatorRun& run);
 
 std::vector<TimedPosition> positionsOf(const std::vector<StateEstimate>& estimates);
 

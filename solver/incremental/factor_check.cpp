@@ -21,6 +21,12 @@ void checkFactor(const Factor& factor, const std::vector<const VecX*>& states) {
   const RobustLoss& loss = factor.loss();
   if (loss.kind != LossKind::None && !(std::isfinite(loss.scale) && loss.scale > 0))
     fail("its robust loss scale must be finite and positive");
+  if (loss.kind == LossKind::Mixture) {
+    if (!loss.mixture || loss.mixture->empty()) fail("its mixture loss has no components");
+    for (const GaussianComponent& c : *loss.mixture)
+      if (!(c.weight > 0 && std::isfinite(c.weight)) || !std::isfinite(c.mean) || !(c.sigma > 0 && std::isfinite(c.sigma)))
+        fail("a component of its mixture loss has a weight or sigma not finite and > 0, or a non-finite mean");
+  }
 
   VecX error;
   std::vector<MatX> jacobians;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "solver/core/loss_cost.h"
 #include "solver/incremental/cholesky_factorization.h"
 #include "solver/incremental/elimination_order.h"
 #include "solver/incremental/factor_check.h"
@@ -93,7 +94,14 @@ void IncrementalSmoother::addFactor(FactorPtr factor) {
       throw std::invalid_argument(std::string(factor->type()) + " factor refers to state " + std::to_string(k) +
                                   ", which is not in the window");
   checkFactor(*factor, valuesOf(*factor));
-  added_this_update_.push_back(registerFactor(std::move(factor)));
+  const bool widen = options_.graduated_non_convexity && factor->loss().kind != LossKind::None &&
+                     options_.gnc_initial_widening > 1;
+  const FactorId id = registerFactor(std::move(factor));
+  added_this_update_.push_back(id);
+  if (widen) {
+    factors_.at(id).widening = options_.gnc_initial_widening;
+    widened_.push_back(id);
+  }
 }
 
 void IncrementalSmoother::insertState(StateKey key, GpsNanos time, const VecX& initial) {
@@ -183,21 +191,37 @@ LinearizedRows IncrementalSmoother::linearize(const FactorRecord& record) const 
     at.push_back(&s.lin);
     out.positions.push_back(s.position);
   }
-  out.lin = f.linearize(at);
-  if (f.loss().kind != LossKind::None) {
-    // The IRLS weight belongs to the estimate, which differs from the linearisation point of a
-    // state that has not moved enough to be relinearised.
-    VecX error;
-    f.evaluate(valuesOf(f), error, nullptr);
-    const double weight = f.loss().weight((f.sqrtInformation() * error).norm());
-    if (out.lin.weight > 0 && weight != out.lin.weight) {
-      const double scale = std::sqrt(weight / out.lin.weight);
-      out.lin.residual *= scale;
-      for (MatX& j : out.lin.jacobians) j *= scale;
-      out.lin.weight = weight;
-    }
-  }
+  // The IRLS weight (and a mixture's component) belongs to the estimate, which differs from the
+  // linearisation point of a state that has not moved enough to be relinearised.
+  if (f.loss().kind == LossKind::None) out.lin = f.linearize(at);
+  else out.lin = f.linearizeWith(at, weightingAtEstimate(record));
   return out;
+}
+
+RobustWeighting IncrementalSmoother::weightingAtEstimate(const FactorRecord& record) const {
+  if (record.widening > 1) {
+    const RobustLoss wide = record.factor->loss().widened(record.widening);
+    return record.factor->robustWeighting(valuesOf(*record.factor), &wide);
+  }
+  return record.factor->robustWeighting(valuesOf(*record.factor));
+}
+
+void IncrementalSmoother::narrowWidenedLosses(std::set<FactorId>& ids) {
+  std::vector<FactorId> still;
+  for (FactorId id : widened_) {
+    auto it = factors_.find(id);
+    if (it == factors_.end()) continue;  // removed or marginalised meanwhile
+    double& w = it->second.widening;
+    w = std::max(1.0, w / options_.gnc_step);
+    if (it->second.in_system) ids.insert(id);
+    if (w > 1) still.push_back(id);
+  }
+  widened_ = std::move(still);
+}
+
+bool IncrementalSmoother::weightMoved(const FactorRecord& record, const RobustWeighting& now) const {
+  const Linearization& lin = record.rows.lin;
+  return std::abs(now.weight - lin.weight) > options_.reweight_tolerance * lin.weight || now.offset != lin.offset;
 }
 
 void IncrementalSmoother::refreshReach(const StateRecord& s) {
@@ -560,7 +584,9 @@ bool IncrementalSmoother::stepLowersCost(const std::vector<FactorId>& ids,
       model_after += j * (s.value - s.lin);
       moved += j * (s.value - xb);
     }
-    const double cost_before = f.cost(at_before), cost_after = f.cost(at_after);
+    // Graduated non-convexity: the step was solved with the widened loss.
+    const double cost_before = r.widening > 1 ? costUnder(f, at_before, f.loss().widened(r.widening)) : f.cost(at_before);
+    const double cost_after = r.widening > 1 ? costUnder(f, at_after, f.loss().widened(r.widening)) : f.cost(at_after);
     if (!std::isfinite(cost_after)) return false;
     mismatch += (cost_after - cost_before) - 0.5 * (model_after.squaredNorm() - model_before.squaredNorm());
     bound += 0.5 * moved.squaredNorm();
@@ -660,6 +686,7 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
       s->lin = s->value;
       relin_ids.insert(s->factors.begin(), s->factors.end());
     }
+    if (!widened_.empty()) narrowWidenedLosses(relin_ids);
     std::vector<std::pair<FactorId, LinearizedRows>> replacements;
     for (FactorId id : relin_ids) replacements.emplace_back(id, linearize(factors_.at(id)));
     if (robust_factors_ > 0) {
@@ -669,11 +696,7 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
           if (relin_ids.count(id) || !checked.insert(id).second) continue;
           const FactorRecord& r = factors_.at(id);
           if (r.factor->loss().kind == LossKind::None) continue;
-          VecX error;
-          r.factor->evaluate(valuesOf(*r.factor), error, nullptr);
-          const double w = r.factor->loss().weight((r.factor->sqrtInformation() * error).norm());
-          if (std::abs(w - r.rows.lin.weight) > options_.reweight_tolerance * r.rows.lin.weight)
-            replacements.emplace_back(id, linearize(r));
+          if (weightMoved(r, weightingAtEstimate(r))) replacements.emplace_back(id, linearize(r));
         }
     }
     if (replacements.empty()) { summary.termination = SmootherTermination::Converged; break; }

@@ -21,9 +21,12 @@
 //     refactorisations, and the marginalisation is kept for retention_s so the window can grow;
 //  5. solve by partial back-substitution, then relinearise every state whose estimate moved more
 //     than relinearize_threshold from its linearisation point (fluid, as iSAM2) and reweight every
-//     robust factor whose IRLS weight changed by more than reweight_tolerance, each by replacing
-//     the factor's rows; repeat up to max_iterations. A step that raises the cost of the factors
-//     on the relinearised states is damped (Levenberg-Marquardt) until it lowers it.
+//     robust factor whose IRLS weight changed by more than reweight_tolerance (or whose mixture
+//     component changed), each by replacing the factor's rows; repeat until nothing is left to
+//     relinearise or reweight (converged: IRLS to its tolerance inside the update, not one step
+//     per update as iSAM2) or max_iterations. With graduated_non_convexity a new robust factor's
+//     loss starts widened and narrows by gnc_step per iteration. A step that raises the cost of
+//     the factors on the relinearised states is damped (Levenberg-Marquardt) until it lowers it.
 //
 // Factors are checked on entry (checkFactor) and refused with std::invalid_argument. Memory is
 // bounded by window + retention: nothing is kept per epoch beyond them.
@@ -110,6 +113,7 @@ class IncrementalSmoother final : public Smoother {
     FactorPtr factor;
     LinearizedRows rows;     // as added to the factorisation
     bool in_system = false;  // the rows are in the factorisation
+    double widening = 1.0;   // graduated non-convexity: the loss is weighed widened by this
   };
   struct Marginalization {
     StateKey key;
@@ -123,6 +127,9 @@ class IncrementalSmoother final : public Smoother {
   FactorId registerFactor(FactorPtr factor);
   void unregisterFactor(FactorId id);
   LinearizedRows linearize(const FactorRecord& record) const;
+  RobustWeighting weightingAtEstimate(const FactorRecord& record) const;
+  // The robust weight changed by more than reweight_tolerance, or a mixture changed component.
+  bool weightMoved(const FactorRecord& record, const RobustWeighting& now) const;
   std::vector<const VecX*> valuesOf(const Factor& f) const;
   void refreshReach(const StateRecord& s);
   int expectedDepartures(const std::vector<StateKey>& layout) const;
@@ -136,6 +143,8 @@ class IncrementalSmoother final : public Smoother {
   void dropExpiredHistory();
 
   void optimize(SmootherSummary& summary);
+  // One step of graduated non-convexity: narrows every widened loss and adds its factor to ids.
+  void narrowWidenedLosses(std::set<FactorId>& ids);
   long refreshValues(long low, std::vector<StateRecord*>& changed, std::vector<VecX>& before);
   bool stepLowersCost(const std::vector<FactorId>& ids, const std::unordered_map<const StateRecord*, VecX>& before) const;
   bool acceptOrDamp(const std::vector<StateRecord*>& relin, const std::vector<StateRecord*>& changed,
@@ -151,6 +160,7 @@ class IncrementalSmoother final : public Smoother {
   FactorId next_id_ = 0;
   int robust_factors_ = 0;
   std::vector<FactorId> added_this_update_;
+  std::vector<FactorId> widened_;  // robust factors whose loss is still widened (GNC)
   std::deque<Marginalization> history_;
   std::vector<DepartedState> departed_;
 

@@ -32,4 +32,6 @@ target_link_libraries(canyon-bench-smoother PRIVATE canyon_bench_support CLI11::
 if(CANYON_BUILD_TESTS)
   add_test(NAME canyon_bench_smoother_quick COMMAND canyon-bench-smoother --quick)
   set_tests_properties(canyon_bench_smoother_quick PROPERTIES TIMEOUT 120 LABELS benchmark)
+  add_test(NAME canyon_bench_smoother_robust_quick COMMAND canyon-bench-smoother --robust --quick)
+  set_tests_properties(canyon_bench_smoother_robust_quick PROPERTIES TIMEOUT 300 LABELS benchmark)
 endif()

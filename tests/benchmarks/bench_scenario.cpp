@@ -17,4 +17,19 @@ EstimatorOptions benchmarkOptions() { return loadEstimatorOptions(std::string(CA
 
 TcProblem openSkyProblem(double duration_s) { return buildTcProblem(openSkyLog(duration_s).records, benchmarkOptions()); }
 
+SimulatedLog urbanLog(double duration_s, double rate_hz, bool gps_only) {
+  ScenarioOptions s = loadScenario(std::string(CANYON_SOURCE_DIR) + "/config/scenarios/urban_canyon.yaml");
+  s.drive.duration_s = duration_s;
+  s.gnss_rate_hz = rate_hz;
+  if (gps_only) {
+    s.constellation.beidou = false;
+    s.constellation.beidou_geo_igso = false;
+  }
+  return simulate(s);
+}
+
+TcProblem urbanProblem(double duration_s, double rate_hz, bool gps_only, const EstimatorOptions& options) {
+  return buildTcProblem(urbanLog(duration_s, rate_hz, gps_only).records, options);
+}
+
 }  // namespace canyon::bench

@@ -13,4 +13,9 @@ SimulatedLog openSkyLog(double duration_s);
 EstimatorOptions benchmarkOptions();
 TcProblem openSkyProblem(double duration_s);
 
+// The robust cases: the same drive with its buildings (NLOS and multipath in the data) at
+// rate_hz, GPS only when gps_only (about 15 signals an epoch instead of about 20).
+SimulatedLog urbanLog(double duration_s, double rate_hz, bool gps_only);
+TcProblem urbanProblem(double duration_s, double rate_hz, bool gps_only, const EstimatorOptions& options);
+
 }  // namespace canyon::bench

@@ -51,9 +51,45 @@ struct RunOptions {
   std::vector<std::string> solvers;  // empty: all
   bool whole_log = true;
   double wildfire_threshold = std::nan("");  // NaN: the configured one
+  bool robust = false;               // the robust-update cases instead of the solver comparison
 };
 
+// The robust update: the urban drive (NLOS in the data) at a 30 s window, 1 Hz with GPS and
+// BeiDou and 5 Hz with GPS only, each loss on the incremental Cholesky path; iterations per update
+// and how many ended without converging beside the times.
+int runRobust(const RunOptions& ro) {
+  const double duration = ro.quick ? 60 : std::min(ro.duration_s, 300.0);
+  struct Case { const char* name; double rate_hz; bool gps_only; };
+  const Case cases[] = {{"1 Hz, GPS + BeiDou", 1, false}, {"5 Hz, GPS", 5, true}};
+  std::printf("canyon-bench-smoother --robust: FGO-TC on the bundled urban scenario (NLOS and multipath), %g s "
+              "drive, 30 s window, incremental Cholesky; load average %s\n",
+              duration, loadAverage().c_str());
+  std::printf("per-epoch update time, ms of thread CPU time, over the epochs after the window has filled\n\n");
+  std::printf("%-20s %-8s %7s %9s %9s %9s %9s %9s %12s\n", "case", "loss", "sats", "p50", "p99", "max", "iter p50",
+              "iter max", "unconverged");
+  bool met = true;
+  for (const Case& c : cases) {
+    for (LossKind loss : {LossKind::None, LossKind::Huber, LossKind::Cauchy, LossKind::Mixture}) {
+      EstimatorOptions options = benchmarkOptions();
+      options.gnss.pseudorange_loss.kind = loss;
+      options.gnss.pseudorange_loss.scale = loss == LossKind::Cauchy ? 2.3849 : 1.345;
+      const TcProblem problem = urbanProblem(duration, c.rate_hz, c.gps_only, options);
+      auto smoother = makeSolver(Solver::IncrementalCholesky, 30, options);
+      const EpochTimes t = replay(*smoother, problem, 0, false);
+      const size_t from = static_cast<size_t>(30 * c.rate_hz) + 1;
+      const Percentiles p = percentiles(t.cpu_s, from), it = percentiles(t.iterations, from);
+      std::printf("%-20s %-8s %7.1f %9.3f %9.3f %9.3f %9.0f %9.0f %12d\n", c.name, std::string(lossName(loss)).c_str(),
+                  problem.mean_satellites, p.p50 * 1e3, p.p99 * 1e3, p.max * 1e3, it.p50, it.max, t.unconverged);
+      std::fflush(stdout);
+      if (loss != LossKind::None) met &= p.p50 <= 1e-3 && p.p99 <= 5e-3;
+    }
+  }
+  if (!ro.quick) std::printf("\ntarget, robust losses: p50 <= 1 ms and p99 <= 5 ms per epoch: %s\n", met ? "met" : "MISSED");
+  return 0;
+}
+
 int run(const RunOptions& ro) {
+  if (ro.robust) return runRobust(ro);
   const bool quick = ro.quick;
   const double duration = quick ? 180 : ro.duration_s;
   std::vector<double> windows = quick ? std::vector<double>{1, 10, 30, kInf} : std::vector<double>{1, 5, 10, 30, 256, kInf};
@@ -155,6 +191,7 @@ int main(int argc, char** argv) {
   app.add_option("--solvers", o.solvers, "incremental-cholesky, incremental-qr, reference, ceres; default all");
   app.add_option("--wildfire-threshold", o.wildfire_threshold, "incremental paths: back-substitution threshold (default: config)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--robust", o.robust, "the robust-update cases (urban drive, 30 s window, every loss)");
   bool no_whole_log = false;
   app.add_flag("--no-whole-log", no_whole_log, "skip the 1-hour batch run");
   CLI11_PARSE(app, argc, argv);

@@ -62,7 +62,7 @@ EpochTimes replay(Smoother& smoother, const TcProblem& problem, size_t epochs, b
     addEpoch(smoother, problem.epochs[k]);
     const double cpu0 = threadCpuSeconds();
     const auto wall0 = std::chrono::steady_clock::now();
-    smoother.update();
+    const SmootherSummary summary = smoother.update();
     const VecX& newest = smoother.value(smoother.newestKey());
     const double cpu1 = threadCpuSeconds();
     const auto wall1 = std::chrono::steady_clock::now();
@@ -71,6 +71,8 @@ EpochTimes replay(Smoother& smoother, const TcProblem& problem, size_t epochs, b
     out.wall_s.push_back(std::chrono::duration<double>(wall1 - wall0).count());
     out.total_cpu_s += out.cpu_s.back();
     out.total_wall_s += out.wall_s.back();
+    out.iterations.push_back(summary.iterations);
+    if (!summary.converged()) ++out.unconverged;
     smoother.takeDeparted();
     if (const auto* inc = dynamic_cast<const IncrementalSmoother*>(&smoother)) {
       const IncrementalSmoother::UpdateWork& work = inc->lastUpdateWork();

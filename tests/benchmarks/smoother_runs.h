@@ -24,6 +24,8 @@ struct EpochTimes {
   std::vector<double> wall_s;  // per update, wall-clock time
   double total_cpu_s = 0;
   double total_wall_s = 0;
+  std::vector<double> iterations;  // per update
+  int unconverged = 0;             // updates that ended other than converged
   std::vector<std::vector<Vec3>> windows;  // positions of the window's states after each update, when asked for
   // Incremental smoother only (empty for the others): per update, the positions its
   // back-substitutions recomputed, the states it relinearised, and whether it refactorised.

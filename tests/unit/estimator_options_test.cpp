@@ -46,6 +46,12 @@ const std::vector<Option>& everyOption() {
       {"gnss.min_elevation_deg", "10", [](O o) { return o.gnss.min_elevation; }},
       {"gnss.pseudorange_loss.kind", "huber", [](O o) { return static_cast<int>(o.gnss.pseudorange_loss.kind); }},
       {"gnss.pseudorange_loss.scale", "2", [](O o) { return o.gnss.pseudorange_loss.scale; }},
+      {"gnss.pseudorange_mixture.max_components", "2", [](O o) { return o.gnss.pseudorange_mixture.max_components; }},
+      {"gnss.pseudorange_mixture.fit_window_s", "10", [](O o) { return o.gnss.pseudorange_mixture.fit_window_s; }},
+      {"gnss.pseudorange_mixture.min_samples", "20", [](O o) { return o.gnss.pseudorange_mixture.min_samples; }},
+      {"gnss.pseudorange_mixture.min_sigma", "0.5", [](O o) { return o.gnss.pseudorange_mixture.min_sigma; }},
+      {"gnss.pseudorange_mixture.core_min_share", "0.3", [](O o) { return o.gnss.pseudorange_mixture.core_min_share; }},
+      {"gnss.pseudorange_mixture.em_iterations", "50", [](O o) { return o.gnss.pseudorange_mixture.em_iterations; }},
       {"gnss.fix_loss.kind", "cauchy", [](O o) { return static_cast<int>(o.gnss.fix_loss.kind); }},
       {"gnss.fix_loss.scale", "2", [](O o) { return o.gnss.fix_loss.scale; }},
       {"gnss.weighting.enabled", "false", [](O o) { return o.gnss.pseudorange.enabled; }},
@@ -55,6 +61,10 @@ const std::vector<Option>& everyOption() {
       {"gnss.weighting.A", "31", [](O o) { return o.gnss.pseudorange.A; }},
       {"gnss.weighting.a", "30", [](O o) { return o.gnss.pseudorange.a; }},
       {"gnss.weighting.min_elevation_deg", "10", [](O o) { return o.gnss.pseudorange.min_elevation; }},
+      {"ekf_consistency.enabled", "true", [](O o) { return o.ekf_consistency.enabled; }},
+      {"ekf_consistency.false_alarm", "0.01", [](O o) { return o.ekf_consistency.false_alarm; }},
+      {"ekf_consistency.max_exclusions", "2", [](O o) { return o.ekf_consistency.max_exclusions; }},
+      {"ekf_consistency.min_remaining", "6", [](O o) { return o.ekf_consistency.min_remaining; }},
       {"imu.max_gap_s", "0.2", [](O o) { return o.imu.max_gap_s; }},
       {"smoother.window", "30", [](O o) { return o.smoother.window.seconds(); }},
       {"smoother.max_iterations", "3", [](O o) { return o.smoother.max_iterations; }},
@@ -67,6 +77,9 @@ const std::vector<Option>& everyOption() {
       {"smoother.refactor_every", "100", [](O o) { return o.smoother.refactor_every; }},
       {"smoother.wildfire_threshold", "0", [](O o) { return o.smoother.wildfire_threshold; }},
       {"smoother.reweight_tolerance", "1e-3", [](O o) { return o.smoother.reweight_tolerance; }},
+      {"smoother.graduated_non_convexity", "true", [](O o) { return o.smoother.graduated_non_convexity; }},
+      {"smoother.gnc_initial_widening", "4", [](O o) { return o.smoother.gnc_initial_widening; }},
+      {"smoother.gnc_step", "3", [](O o) { return o.smoother.gnc_step; }},
   };
   return list;
 }
@@ -135,7 +148,13 @@ TEST(EstimatorOptions, BadInputNamesTheKeyAndReason) {
   EXPECT_EQ(message("smoother: {window: -3}"),
             "cfg.yaml: smoother.window: must be a number of seconds >= 0 or \"batch\"");
   EXPECT_EQ(message("gnss: {pseudorange_loss: {kind: tukey}}"),
-            "cfg.yaml: gnss.pseudorange_loss.kind: must be none, huber or cauchy");
+            "cfg.yaml: gnss.pseudorange_loss.kind: must be none, huber, cauchy or mixture");
+  EXPECT_EQ(message("gnss: {fix_loss: {kind: mixture}}"), "cfg.yaml: gnss.fix_loss.kind: must be none, huber or cauchy");
+  EXPECT_EQ(message("gnss: {pseudorange_mixture: {core_min_share: 1.5}}"),
+            "cfg.yaml: gnss.pseudorange_mixture.core_min_share: must be at most 1");
+  EXPECT_EQ(message("smoother: {gnc_step: 1}"), "cfg.yaml: smoother.gnc_step: must be greater than 1");
+  EXPECT_EQ(message("ekf_consistency: {false_alarm: 1}"),
+            "cfg.yaml: ekf_consistency.false_alarm: must be a probability below 1");
   EXPECT_NE(message("smoother: [1, 2"), "accepted");
 }
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "solver/evaluation/gaussian_mixture.h"
+#include "solver/core/gaussian_mixture.h"
 #include "solver/evaluation/histogram.h"
 
 namespace canyon {
@@ -201,6 +201,51 @@ TEST(Histogram, MixtureCurveMatchesTheCountsOfALargeSample) {
     EXPECT_NEAR(h.counts[b], expected[b], 5 * std::sqrt(expected[b]) + 1) << "bin " << b << " from " << h.binLower(b);
   }
   EXPECT_NEAR(area, h.total(), 0.01 * h.total());
+}
+
+TEST(GaussianMixture, RefiningWithTheFirstMeanHeldKeepsItAndFitsTheRest) {
+  // A core at 0 and a delay at 6: started off, with the core's mean held at 0, EM moves only the rest.
+  const std::vector<GaussianComponent> truth = {{0.6, 0.0, 1.0}, {0.4, 6.0, 2.0}};
+  const std::vector<double> x = sample(truth, 20000, 5);
+  GaussianMixtureOptions o;
+  const GaussianMixtureFit fit = refineGaussianMixture(x, {{0.5, 0.0, 3.0}, {0.5, 3.0, 3.0}}, o, true);
+  ASSERT_EQ(fit.components.size(), 2u);
+  EXPECT_TRUE(fit.converged) << fit.note;
+  EXPECT_EQ(fit.components[0].mean, 0.0);
+  EXPECT_NEAR(fit.components[0].sigma, 1.0, 0.05);
+  EXPECT_NEAR(fit.components[1].mean, 6.0, 0.1);
+  EXPECT_NEAR(fit.components[1].weight, 0.4, 0.02);
+  // Not held, the same start lets the first mean go where the data put it (here it stays near 0,
+  // so shift the data to see it move).
+  std::vector<double> shifted = x;
+  for (double& v : shifted) v += 2.0;
+  EXPECT_EQ(refineGaussianMixture(shifted, {{0.5, 0.0, 3.0}, {0.5, 3.0, 3.0}}, o, true).components[0].mean, 0.0);
+  EXPECT_NEAR(refineGaussianMixture(shifted, {{0.5, 0.0, 3.0}, {0.5, 3.0, 3.0}}, o, false).components[0].mean, 2.0, 0.1);
+  EXPECT_THROW(refineGaussianMixture(x, {}, o, true), std::invalid_argument);
+  EXPECT_THROW(refineGaussianMixture(x, {{0.0, 0.0, 1.0}}, o, true), std::invalid_argument);
+}
+
+TEST(GaussianMixture, BicPrefersOneComponentForOneGaussianAndTwoForTwo) {
+  auto bestCount = [](const std::vector<double>& x) {
+    GaussianMixtureOptions o;
+    int best = 0;
+    double best_bic = 1e300;
+    for (int k = 1; k <= 3; ++k) {
+      o.components = k;
+      const double bic = bayesianInformationCriterion(fitGaussianMixture(x, o), false);
+      if (bic < best_bic) { best_bic = bic; best = k; }
+    }
+    return best;
+  };
+  EXPECT_EQ(bestCount(sample({{1.0, 0.0, 1.0}}, 400, 7)), 1);
+  EXPECT_EQ(bestCount(sample({{0.6, 0.0, 1.0}, {0.4, 8.0, 3.0}}, 400, 7)), 2);
+  // Its value by hand: -2 n mean log L + (3k - 1) log n, one parameter fewer with a held mean.
+  GaussianMixtureFit f;
+  f.samples = 100;
+  f.mean_log_likelihood = -1.5;
+  f.components = {{0.5, 0, 1}, {0.5, 1, 1}};
+  EXPECT_DOUBLE_EQ(bayesianInformationCriterion(f, false), 300 + 5 * std::log(100.0));
+  EXPECT_DOUBLE_EQ(bayesianInformationCriterion(f, true), 300 + 4 * std::log(100.0));
 }
 
 }  // namespace

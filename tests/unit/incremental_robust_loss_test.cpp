@@ -1,8 +1,12 @@
-// Robust losses through reweighting: with Huber or Cauchy on pseudoranges and NLOS-like outliers
+// Robust losses through reweighting: with Huber, Cauchy or a max-mixture on pseudoranges and NLOS-like outliers
 // in the data, the incremental smoother (both paths) converges to the same estimate as the
-// reference smoother, which reweights every factor at every iteration; and the weights it
-// changes are really taken: the robust estimate is nearer the truth than the plain one.
+// reference smoother, which reweights every factor at every iteration; every update converges
+// inside the iteration cap, with graduated non-convexity as well; and the weights it changes are
+// really taken: the robust estimate is nearer the truth than the plain one.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
 
 #include "solver/window.h"
 
@@ -27,6 +31,9 @@ GraphOptions outlierGraph(LossKind loss) {
   g.outlier_probability = 0.1;
   g.pseudorange_loss.kind = loss;
   g.pseudorange_loss.scale = loss == LossKind::Huber ? 1.345 : 2.3849;  // the usual 95%-efficiency constants
+  if (loss == LossKind::Mixture)  // a LOS core and the 30-40 m delays at 3 m sigma, over W e
+    g.pseudorange_loss.mixture = std::make_shared<const std::vector<GaussianComponent>>(
+        std::vector<GaussianComponent>{{0.9, 0.0, 1.0}, {0.1, -35.0 / 3, 1.5}});
   return g;
 }
 
@@ -92,11 +99,55 @@ TEST_P(IncrementalRobustLoss, ReweightingPullsTheEstimateTowardsTheTruth) {
   EXPECT_LT(robust_error, plain_error);
 }
 
-INSTANTIATE_TEST_SUITE_P(HuberAndCauchyOnBothPaths, IncrementalRobustLoss,
+TEST_P(IncrementalRobustLoss, EveryUpdateConvergesWithinTheIterationCap) {
+  // IRLS to its tolerance inside each update: no update may stop at the cap or without progress.
+  const auto graph = makeTcGraph(outlierGraph(GetParam().loss));
+  SmootherOptions o;
+  o.window = Window::ofSeconds(10);
+  o.linear_solver = GetParam().kind;
+  o.max_iterations = 50;
+  IncrementalSmoother incremental(o);
+  int most = 0;
+  for (const auto& e : graph) {
+    feedEpoch(incremental, e);
+    const SmootherSummary s = incremental.update();
+    EXPECT_TRUE(s.converged()) << s.briefReport();
+    most = std::max(most, s.iterations);
+  }
+  EXPECT_GT(most, 1) << "reweighting took no second iteration anywhere";
+}
+
+TEST_P(IncrementalRobustLoss, GraduatedNonConvexityMatchesTheReferenceAndConverges) {
+  const auto graph = makeTcGraph(outlierGraph(GetParam().loss));
+  SmootherOptions o;
+  o.window = Window::ofSeconds(5);
+  o.linear_solver = GetParam().kind;
+  o.max_iterations = 60;
+  o.step_tolerance = 1e-7;
+  o.graduated_non_convexity = true;  // widened 8x, narrowed by 2 per iteration: 3 narrowings
+  WindowSmoother reference(o);
+  IncrementalSmoother incremental(o);
+  double gap = 0;
+  for (const auto& e : graph) {
+    feedEpoch(reference, e);
+    feedEpoch(incremental, e);
+    const SmootherSummary a = reference.update(), b = incremental.update();
+    EXPECT_TRUE(a.converged()) << a.briefReport();
+    EXPECT_TRUE(b.converged()) << b.briefReport();
+    EXPECT_GE(b.iterations, 4) << "converged before the loss was narrowed to itself";
+    for (StateKey k : reference.activeKeys())
+      gap = std::max(gap, (reference.value(k).head<3>() - incremental.value(k).head<3>()).norm());
+  }
+  EXPECT_LT(gap, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(HuberCauchyAndMixtureOnBothPaths, IncrementalRobustLoss,
                          ::testing::Values(Case{LossKind::Huber, LinearSolverKind::Cholesky},
                                            Case{LossKind::Huber, LinearSolverKind::QR},
                                            Case{LossKind::Cauchy, LinearSolverKind::Cholesky},
-                                           Case{LossKind::Cauchy, LinearSolverKind::QR}),
+                                           Case{LossKind::Cauchy, LinearSolverKind::QR},
+                                           Case{LossKind::Mixture, LinearSolverKind::Cholesky},
+                                           Case{LossKind::Mixture, LinearSolverKind::QR}),
                          [](const auto& info) {
                            return std::string(lossName(info.param.loss)) +
                                   (info.param.kind == LinearSolverKind::QR ? "QR" : "Cholesky");

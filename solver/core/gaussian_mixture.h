@@ -40,6 +40,19 @@ struct GaussianMixtureFit {
 // not > 0, or a non-finite sample (named by index).
 GaussianMixtureFit fitGaussianMixture(const std::vector<double>& samples, const GaussianMixtureOptions& options = {});
 
+// EM from the given start (a warm start as a window of samples slides), weights renormalised and
+// sigmas floored. With hold_first_mean the first component keeps its mean and stays first, the
+// others sorted by mean: a core whose offset another unknown absorbs (a receiver clock absorbs a
+// common pseudorange offset, so only the core's spread and the others' offsets from it are
+// observable). Throws std::invalid_argument as fitGaussianMixture does, and for an empty start or
+// a start component with weight or sigma not > 0.
+GaussianMixtureFit refineGaussianMixture(const std::vector<double>& samples, std::vector<GaussianComponent> start,
+                                         const GaussianMixtureOptions& options, bool hold_first_mean);
+
+// BIC = -2 log L + p log n of a fit (p: free parameters, fewer by one when the first mean is held);
+// the lower, the better the number of components is supported by the samples.
+double bayesianInformationCriterion(const GaussianMixtureFit& fit, bool first_mean_held);
+
 // The mixture's probability density at x.
 double mixtureDensity(const std::vector<GaussianComponent>& components, double x);
 

@@ -1,4 +1,4 @@
-#include "solver/evaluation/gaussian_mixture.h"
+#include "solver/core/gaussian_mixture.h"
 
 #include <fmt/format.h>
 
@@ -52,8 +52,9 @@ double expectation(const std::vector<double>& x, const std::vector<GaussianCompo
   return total / static_cast<double>(x.size());
 }
 
-// M-step. A component that no sample takes any more is dropped (its mean would be 0/0).
-void maximisation(const std::vector<double>& x, const std::vector<double>& resp, double min_sigma,
+// M-step. A component that no sample takes any more is dropped (its mean would be 0/0), except a
+// held first component, which keeps its mean and sigma.
+void maximisation(const std::vector<double>& x, const std::vector<double>& resp, double min_sigma, bool hold_first,
                   std::vector<GaussianComponent>& c, std::string& note) {
   const std::size_t k = c.size();
   const double n = static_cast<double>(x.size());
@@ -64,11 +65,13 @@ void maximisation(const std::vector<double>& x, const std::vector<double>& resp,
       nj += resp[i * k + j];
       sx += resp[i * k + j] * x[i];
     }
+    const bool held = hold_first && j == 0;
     if (!(nj > 1e-9 * n)) {
+      if (held) { next.push_back({1e-9, c[0].mean, c[0].sigma}); continue; }
       note = "a component lost all its samples and was dropped";
       continue;
     }
-    const double mean = sx / nj;
+    const double mean = held ? c[0].mean : sx / nj;
     double sq = 0;
     for (std::size_t i = 0; i < x.size(); ++i) sq += resp[i * k + j] * (x[i] - mean) * (x[i] - mean);
     next.push_back({nj / n, mean, std::max(std::sqrt(sq / nj), min_sigma)});
@@ -91,6 +94,31 @@ std::vector<GaussianComponent> initialComponents(const std::vector<double>& sort
     c.push_back({m / static_cast<double>(n), mean, std::max(std::sqrt(sq / m), min_sigma)});
   }
   return c;
+}
+
+// EM from fit.components until the mean log-likelihood settles. Components end sorted by mean
+// (a held first component stays first).
+void runEm(const std::vector<double>& samples, const GaussianMixtureOptions& options, bool hold_first,
+           GaussianMixtureFit& fit) {
+  std::vector<double> resp;
+  double previous = expectation(samples, fit.components, resp);
+  double current = previous, change = std::numeric_limits<double>::infinity();
+  while (fit.iterations < options.max_iterations) {
+    maximisation(samples, resp, options.min_sigma, hold_first, fit.components, fit.note);
+    ++fit.iterations;
+    current = expectation(samples, fit.components, resp);
+    change = std::abs(current - previous);
+    if (change < options.tolerance) {
+      fit.converged = true;
+      break;
+    }
+    previous = current;
+  }
+  fit.mean_log_likelihood = current;
+  if (!fit.converged)
+    fit.note = fmt::format("not converged after {} iterations (last change {:.3g} per sample)", fit.iterations, change);
+  std::sort(fit.components.begin() + (hold_first ? 1 : 0), fit.components.end(),
+            [](const GaussianComponent& a, const GaussianComponent& b) { return a.mean < b.mean; });
 }
 
 }  // namespace
@@ -131,25 +159,40 @@ GaussianMixtureFit fitGaussianMixture(const std::vector<double>& samples, const 
   }
 
   fit.components = initialComponents(sorted, options.components, options.min_sigma);
-  double previous = expectation(samples, fit.components, resp);
-  double current = previous, change = std::numeric_limits<double>::infinity();
-  while (fit.iterations < options.max_iterations) {
-    maximisation(samples, resp, options.min_sigma, fit.components, fit.note);
-    ++fit.iterations;
-    current = expectation(samples, fit.components, resp);
-    change = std::abs(current - previous);
-    if (change < options.tolerance) {
-      fit.converged = true;
-      break;
-    }
-    previous = current;
-  }
-  fit.mean_log_likelihood = current;
-  if (!fit.converged)
-    fit.note = fmt::format("not converged after {} iterations (last change {:.3g} per sample)", fit.iterations, change);
-  std::sort(fit.components.begin(), fit.components.end(),
-            [](const GaussianComponent& a, const GaussianComponent& b) { return a.mean < b.mean; });
+  runEm(samples, options, false, fit);
   return fit;
+}
+
+GaussianMixtureFit refineGaussianMixture(const std::vector<double>& samples, std::vector<GaussianComponent> start,
+                                         const GaussianMixtureOptions& options, bool hold_first_mean) {
+  validate(samples, options);
+  if (start.empty()) throw std::invalid_argument("Gaussian mixture: no components to start from");
+  for (const GaussianComponent& c : start)
+    if (!(c.weight > 0) || !std::isfinite(c.mean) || !(c.sigma > 0) || !std::isfinite(c.sigma))
+      throw std::invalid_argument("Gaussian mixture: a start component has a weight or sigma not > 0 or a non-finite mean");
+  GaussianMixtureFit fit;
+  fit.samples = static_cast<int>(samples.size());
+  fit.components = std::move(start);
+  double total = 0;
+  for (GaussianComponent& c : fit.components) {
+    c.sigma = std::max(c.sigma, options.min_sigma);
+    total += c.weight;
+  }
+  for (GaussianComponent& c : fit.components) c.weight /= total;
+  if (samples.empty()) {
+    fit.converged = true;
+    fit.note = "no samples";
+    return fit;
+  }
+  runEm(samples, options, hold_first_mean, fit);
+  return fit;
+}
+
+double bayesianInformationCriterion(const GaussianMixtureFit& fit, bool first_mean_held) {
+  const double k = static_cast<double>(fit.components.size());
+  const double parameters = 3 * k - 1 - (first_mean_held ? 1 : 0);  // weights sum to one
+  const double n = static_cast<double>(fit.samples);
+  return -2 * n * fit.mean_log_likelihood + parameters * std::log(std::max(n, 1.0));
 }
 
 }  // namespace canyon

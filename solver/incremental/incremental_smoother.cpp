@@ -674,6 +674,15 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     std::vector<StateRecord*> relin;
     for (StateRecord* s : changed)
       if (maxAbsDifference(s->value, s->lin) > options_.relinearize_threshold) relin.push_back(s);
+    // A step below step_tolerance ends the update: the weights of a continuous loss (Huber,
+    // Cauchy) keep changing by amounts that no longer move the estimate, and IRLS converges
+    // linearly, so waiting for them to settle below reweight_tolerance costs the iteration cap.
+    double step = 0;
+    for (size_t i = 0; i < changed.size(); ++i) step = std::max(step, maxAbsDifference(changed[i]->value, before[i]));
+    if (relin.empty() && widened_.empty() && step < options_.step_tolerance) {
+      summary.termination = SmootherTermination::Converged;
+      break;
+    }
     if (!relin.empty() && options_.levenberg_marquardt && !acceptOrDamp(relin, changed, before, lambda, summary)) {
       summary.termination = SmootherTermination::NoProgress;
       break;

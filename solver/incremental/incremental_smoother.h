@@ -23,8 +23,8 @@
 //     than relinearize_threshold from its linearisation point (fluid, as iSAM2) and reweight every
 //     robust factor whose IRLS weight changed by more than reweight_tolerance (or whose mixture
 //     component changed), each by replacing the factor's rows; repeat until nothing is left to
-//     relinearise or reweight (converged: IRLS to its tolerance inside the update, not one step
-//     per update as iSAM2) or max_iterations. With graduated_non_convexity a new robust factor's
+//     relinearise or reweight or the step falls below step_tolerance (converged: IRLS to its
+//     tolerance inside the update, not one step per update as iSAM2) or max_iterations. With graduated_non_convexity a new robust factor's
 //     loss starts widened and narrows by gnc_step per iteration. A step that raises the cost of
 //     the factors on the relinearised states is damped (Levenberg-Marquardt) until it lowers it.
 //

@@ -54,15 +54,16 @@ struct RunOptions {
   bool robust = false;               // the robust-update cases instead of the solver comparison
 };
 
-// The robust update: the urban drive (NLOS in the data) at a 30 s window, 1 Hz with GPS and
-// BeiDou and 5 Hz with GPS only, each loss on the incremental Cholesky path; iterations per update
+// The robust update at a 30 s window, GPS and BeiDou: the open-sky drive at 1 Hz (about 23
+// signals an epoch) and the urban drive (NLOS in the data, fewer signals) at 1 Hz and 5 Hz, each
+// loss on the incremental Cholesky path; iterations per update
 // and how many ended without converging beside the times.
 int runRobust(const RunOptions& ro) {
   const double duration = ro.quick ? 60 : std::min(ro.duration_s, 300.0);
-  struct Case { const char* name; double rate_hz; bool gps_only; };
-  const Case cases[] = {{"1 Hz, GPS + BeiDou", 1, false}, {"5 Hz, GPS", 5, true}};
-  std::printf("canyon-bench-smoother --robust: FGO-TC on the bundled urban scenario (NLOS and multipath), %g s "
-              "drive, 30 s window, incremental Cholesky; load average %s\n",
+  struct Case { const char* name; double rate_hz; bool buildings; };
+  const Case cases[] = {{"1 Hz, open sky", 1, false}, {"1 Hz, urban", 1, true}, {"5 Hz, urban", 5, true}};
+  std::printf("canyon-bench-smoother --robust: FGO-TC on the bundled scenario, open sky and urban (NLOS and "
+              "multipath), %g s drive, 30 s window, incremental Cholesky; load average %s\n",
               duration, loadAverage().c_str());
   std::printf("per-epoch update time, ms of thread CPU time, over the epochs after the window has filled\n\n");
   std::printf("%-20s %-8s %7s %9s %9s %9s %9s %9s %12s\n", "case", "loss", "sats", "p50", "p99", "max", "iter p50",
@@ -73,7 +74,8 @@ int runRobust(const RunOptions& ro) {
       EstimatorOptions options = benchmarkOptions();
       options.gnss.pseudorange_loss.kind = loss;
       options.gnss.pseudorange_loss.scale = loss == LossKind::Cauchy ? 2.3849 : 1.345;
-      const TcProblem problem = urbanProblem(duration, c.rate_hz, c.gps_only, options);
+      const TcProblem problem = c.buildings ? urbanProblem(duration, c.rate_hz, false, options)
+                                            : buildTcProblem(openSkyLog(duration).records, options);
       auto smoother = makeSolver(Solver::IncrementalCholesky, 30, options);
       const EpochTimes t = replay(*smoother, problem, 0, false);
       const size_t from = static_cast<size_t>(30 * c.rate_hz) + 1;

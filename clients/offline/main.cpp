@@ -138,6 +138,8 @@ int main(int argc, char** argv) {
     }
     std::cout << formatTimingTable("Time per update:", rows) << "\n";
   }
+  for (const EstimatorRun& r : run.runs)
+    if (isFactorGraph(r.kind) && !r.iterations.empty()) std::cout << iterationReport(r) << "\n";
   if (!smoothed.empty())
     std::cout << formatComparison("Smoothed FGO estimates (each state's final value), 2D error in ENU:", smoothed)
               << "\n";

@@ -158,6 +158,7 @@ std::optional<Refusal> FgoEstimator::insertEpoch(GpsNanos time, const std::vecto
 MatX FgoEstimator::solveAndReport(EpochResult& result) {
   const SmootherSummary s = smoother_->update();
   result.iterations = s.iterations;
+  result.converged = s.converged() || s.termination == SmootherTermination::NoStates;
   result.rank_deficiency = s.rank_deficiency;
   if (!s.error.empty()) result.solve_problem = s.error;
   for (const DepartedState& d : smoother_->takeDeparted()) {

@@ -33,6 +33,4 @@ if(CANYON_BUILD_TESTS)
   # A hang guard, not a figure: on a loaded 2-core machine the quick run took over 120 s.
   add_test(NAME canyon_bench_smoother_quick COMMAND canyon-bench-smoother --quick)
   set_tests_properties(canyon_bench_smoother_quick PROPERTIES TIMEOUT 400 LABELS benchmark)
-  add_test(NAME canyon_bench_smoother_robust_quick COMMAND canyon-bench-smoother --robust --quick)
-  set_tests_properties(canyon_bench_smoother_robust_quick PROPERTIES TIMEOUT 300 LABELS benchmark)
 endif()

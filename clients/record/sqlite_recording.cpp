@@ -59,6 +59,11 @@ SqliteRecording::~SqliteRecording() {
   }
 }
 
+void SqliteRecording::begin() {
+  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
+  db_->begin();
+}
+
 bool SqliteRecording::insert(SqliteStatement& statement) {
   statement.step();
   return db_->changes() > 0;
@@ -66,8 +71,7 @@ bool SqliteRecording::insert(SqliteStatement& statement) {
 
 bool SqliteRecording::write(const RecordedEstimate& e) {
   if (auto why = problemWith(e)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
-  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
-  db_->begin();
+  begin();
   const Geodetic g = e.geodetic ? *e.geodetic : ecefToGeodetic(e.position);
   SqliteStatement& b = insert_estimate_.reset();
   b.text(e.vehicle_id).text(estimatorName(e.estimator)).text(estimateRowKindName(e.kind)).integer(e.time);
@@ -85,8 +89,7 @@ bool SqliteRecording::write(const RecordedEstimate& e) {
 
 bool SqliteRecording::write(const RecordedResidual& r) {
   if (auto why = problemWith(r)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
-  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
-  db_->begin();
+  begin();
   SqliteStatement& b = insert_residual_.reset();
   b.text(r.vehicle_id).text(estimatorName(r.estimator)).integer(r.time);
   b.text(r.system ? std::string(1, systemLetter(*r.system)) : std::string("L")).integer(r.prn);
@@ -96,8 +99,7 @@ bool SqliteRecording::write(const RecordedResidual& r) {
 
 bool SqliteRecording::write(const RecordedStatus& s) {
   if (auto why = problemWith(s)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
-  if (!db_) throw std::logic_error(fmt::format("{}: the database was closed", path_));
-  db_->begin();
+  begin();
   SqliteStatement& b = insert_status_.reset();
   b.text(s.vehicle_id).integer(s.time).text(estimatorName(s.estimator)).real(windowToFile(s.window_s));
   b.integer(s.states).integer(s.factors).integer(s.received_imu).integer(s.received_gnss).integer(s.received_fix);

@@ -36,6 +36,7 @@ class SqliteRecording {
   const std::string& path() const { return path_; }
 
  private:
+  void begin();                              // opens a transaction unless one is open
   bool insert(SqliteStatement& statement);  // true when the row was new
 
   std::string path_;

@@ -32,12 +32,15 @@ std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::t
                                toSeconds(t), toSeconds(*processed_until_))};
   }
   imu_.emplace(t, imu);
-  if (!newest_imu_ || t > *newest_imu_) {
-    if (newest_imu_) imu_interval_ = t - *newest_imu_;
-    newest_imu_ = t;
-  }
+  noteImuTime(t);
   last_imu_arrival_ = now;
   return std::nullopt;
+}
+
+void TimeAligner::noteImuTime(GpsNanos t) {
+  if (newest_imu_ && t <= *newest_imu_) return;
+  if (newest_imu_) imu_interval_ = t - *newest_imu_;
+  newest_imu_ = t;
 }
 
 std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
@@ -139,10 +142,7 @@ void TimeAligner::noteReplayed(const AlignedSample& sample) {
     const GpsNanos t = imu->sample.time;
     last_released_imu_ = t;
     if (!processed_until_ || t > *processed_until_) processed_until_ = t;
-    if (!newest_imu_ || t > *newest_imu_) {
-      if (newest_imu_) imu_interval_ = t - *newest_imu_;
-      newest_imu_ = t;
-    }
+    noteImuTime(t);
     return;
   }
   const GnssEpoch& epoch = std::get<GnssEpoch>(sample);

@@ -70,6 +70,7 @@ class TimeAligner {
   };
   bool ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const;
   bool imuKeepsUp() const;  // the IMU reached the newest released epoch: it is coming, not gone
+  void noteImuTime(GpsNanos t);  // an IMU sample at t arrived or was replayed: newest time, interval
   void releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out);
   void rememberReleased(GnssSource source, GpsNanos t);
   bool recentlyReleased(GnssSource source, GpsNanos t) const;

@@ -51,6 +51,8 @@ ekf_consistency:              # EKF innovation chi-square test with RAIM-style e
 
 imu:
   max_gap_s: 0.1              # a longer stretch without IMU samples falls back to constant velocity
+  mechanisation: ahrs         # ahrs: each sample's attitude (the paper); strapdown: raw IMU, attitude and gyro bias as states
+  lever_arm: [0, 0, 0]        # m, GNSS antenna from the IMU in the body frame (x forward, y left, z up)
   noise:                      # raw IMU for the strapdown INS; defaults: a consumer MEMS IMU
     velocity_random_walk: 0.1   # m/s/sqrt(h), accelerometer white noise (~170 ug/sqrt(Hz))
     angle_random_walk: 0.3      # deg/sqrt(h), gyro white noise (0.005 deg/s/sqrt(Hz))

@@ -178,6 +178,20 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
   {
     Section s(top.child("imu"), "imu.", source);
     s.number("max_gap_s", o.imu.max_gap_s, 1.0, true);
+    const std::string mechanisation = s.text("mechanisation");
+    if (mechanisation == "strapdown") o.imu.mechanisation = ImuMechanisation::Strapdown;
+    else if (mechanisation == "ahrs") o.imu.mechanisation = ImuMechanisation::Ahrs;
+    else if (!mechanisation.empty()) s.fail("imu.mechanisation", "must be ahrs or strapdown, not \"" + mechanisation + "\"");
+    const YAML::Node lever = s.child("lever_arm");
+    if (lever.IsDefined() && !lever.IsNull()) {
+      if (!lever.IsSequence() || lever.size() != 3) s.fail("imu.lever_arm", "must be three numbers [x, y, z] in metres");
+      for (int i = 0; i < 3; ++i) {
+        double v;
+        try { v = lever[i].as<double>(); } catch (const YAML::Exception&) { s.fail("imu.lever_arm", "must be three numbers [x, y, z] in metres"); }
+        if (!std::isfinite(v) || std::abs(v) > 100) s.fail("imu.lever_arm", "each entry must be finite and within 100 m");
+        o.imu.lever_arm(i) = v;
+      }
+    }
     {
       Section noise(s.child("noise"), "imu.noise.", source);
       readImuNoise(noise, o.imu_noise);

@@ -23,8 +23,17 @@ struct ImuIncrement {
   Mat3 pos_rotation = Mat3::Zero();   // sum R_LB (tau rem + tau^2/2)   (s^2)
 };
 
+// How the estimators use an IMU: with each sample's AHRS attitude (the paper's model above, the
+// default), or as a raw strapdown IMU (specific force and angular rate only; attitude and gyro
+// bias become states, docs/models.md "Strapdown INS").
+enum class ImuMechanisation { Ahrs, Strapdown };
+
 struct ImuIntegrationOptions {
   double max_gap_s = 0.1;  // a longer stretch without samples makes the interval unusable
+  ImuMechanisation mechanisation = ImuMechanisation::Ahrs;  // imu.mechanisation: ahrs | strapdown
+  // imu.lever_arm: the GNSS antenna's position from the IMU in the body frame (x forward, y left,
+  // z up), m. Used by the strapdown INS, whose state is the IMU's.
+  Vec3 lever_arm = Vec3::Zero();
 };
 
 // Integrates over [t0, t1] using `samples` sorted by time; the sample at or before t0 (if any)

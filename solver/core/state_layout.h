@@ -1,7 +1,8 @@
 #pragma once
 // Layout of one epoch's state vector. Loosely coupled: [X V B] (9). Tightly coupled adds one
 // receiver clock bias per constellation and a common clock drift: [X V B dGPS dGLO dGAL dBDS drift] (14).
-// All components are Euclidean, so an update is x += dx.
+// All components are Euclidean, so an update is x += dx (the strapdown attitude below is not:
+// core/state_manifold.h).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string_view>
@@ -26,6 +27,13 @@ struct StateLayout {
   static constexpr int kTightDim = kClockDrift + 1;
 
   static constexpr int dimension(Coupling c) { return c == Coupling::Loose ? kLooseDim : kTightDim; }
+  // The strapdown INS (imu.mechanisation strapdown) appends its own blocks after the GNSS state, so
+  // every GNSS factor reads X, V and the clocks where it always has: [.. phi Bg] with phi the
+  // rotation vector of R_EB (body -> ECEF) and Bg the gyro bias (body frame, rad/s). For LC this
+  // is ins::InsStateLayout exactly: [X V Ba phi Bg] (15); TC: [X V Ba clocks drift phi Bg] (20).
+  static constexpr int attitudeIndex(Coupling c) { return dimension(c); }
+  static constexpr int gyroBiasIndex(Coupling c) { return dimension(c) + 3; }
+  static constexpr int strapdownDimension(Coupling c) { return dimension(c) + 6; }
   static constexpr int clockIndex(GnssSystem s) { return kClock + static_cast<int>(s); }
 };
 

@@ -66,6 +66,8 @@ const std::vector<Option>& everyOption() {
       {"ekf_consistency.max_exclusions", "2", [](O o) { return o.ekf_consistency.max_exclusions; }},
       {"ekf_consistency.min_remaining", "6", [](O o) { return o.ekf_consistency.min_remaining; }},
       {"imu.max_gap_s", "0.2", [](O o) { return o.imu.max_gap_s; }},
+      {"imu.mechanisation", "strapdown", [](O o) { return static_cast<int>(o.imu.mechanisation); }},
+      {"imu.lever_arm", "[0.5, -0.2, 1.2]", [](O o) { return o.imu.lever_arm.norm(); }},
       {"imu.noise.velocity_random_walk", "0.05", [](O o) { return o.imu_noise.velocity_random_walk; }},
       {"imu.noise.angle_random_walk", "0.15", [](O o) { return o.imu_noise.angle_random_walk; }},
       {"imu.noise.accel_bias_instability", "0.05", [](O o) { return o.imu_noise.accel_bias_instability; }},
@@ -160,6 +162,10 @@ TEST(EstimatorOptions, BadInputNamesTheKeyAndReason) {
   EXPECT_EQ(message("smoother: {gnc_step: 1}"), "cfg.yaml: smoother.gnc_step: must be greater than 1");
   EXPECT_EQ(message("ekf_consistency: {false_alarm: 1}"),
             "cfg.yaml: ekf_consistency.false_alarm: must be a probability below 1");
+  EXPECT_EQ(message("imu: {mechanisation: raw}"), "cfg.yaml: imu.mechanisation: must be ahrs or strapdown, not \"raw\"");
+  EXPECT_EQ(message("imu: {lever_arm: [1, 2]}"), "cfg.yaml: imu.lever_arm: must be three numbers [x, y, z] in metres");
+  EXPECT_EQ(message("imu: {lever_arm: [1, 2, x]}"), "cfg.yaml: imu.lever_arm: must be three numbers [x, y, z] in metres");
+  EXPECT_EQ(message("imu: {lever_arm: [1, 2, 1e9]}"), "cfg.yaml: imu.lever_arm: each entry must be finite and within 100 m");
   EXPECT_NE(message("smoother: [1, 2"), "accepted");
 }
 

@@ -4,10 +4,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 
 #include "idl/codes.h"
+#include "idl/conversions/window.h"
 #include "server/estimator_codes.h"
 #include "solver/window.h"
 
@@ -27,7 +26,7 @@ ControlCommand controlCommandOf(wire::Command c) {
 }
 
 ControlReply replyOf(std::uint8_t estimator, const ControlOutcome& outcome, GpsNanos newest_epoch) {
-  return ControlReply{estimator, outcome.ok, outcome.reason, outcome.window_s, outcome.enabled, newest_epoch};
+  return ControlReply{estimator, outcome.ok, outcome.reason, outcome.window, outcome.enabled, newest_epoch};
 }
 
 std::string targetName(const ControlOrder& order) {
@@ -50,7 +49,7 @@ std::optional<Refusal> ControlDesk::check(const ControlRequest& request, const V
     return Refusal{RefusalCode::UnknownCode,
                    fmt::format("unknown estimator code {} (ekf-lc 0, ekf-tc 1, fgo-lc 2, fgo-tc 3, all 255)",
                                int{request.estimator})};
-  if (*command == wire::Command::SetWindow && !request.batch && !(std::isfinite(request.window_s) && request.window_s >= 0))
+  if (*command == wire::Command::SetWindow && !wire::windowFromWire(request.batch, request.window_s))
     return Refusal{RefusalCode::InvalidValue,
                    fmt::format("window_s {} is not a number of seconds >= 0 (set batch for an unbounded window)",
                                request.window_s)};
@@ -89,7 +88,7 @@ ControlResponse ControlDesk::answer(const ControlRequest& request, VehicleSessio
     answer.replies.push_back(replyOf(request.estimator, now, session ? session->newestEpochTime() : 0));
   } else {
     order.command = controlCommandOf(*wire::commandFromCode(request.command));
-    order.window_s = request.batch ? std::numeric_limits<double>::infinity() : request.window_s;
+    if (order.command == ControlCommand::SetWindow) order.window = wire::windowFromWire(request.batch, request.window_s);
     if (order.command == ControlCommand::GetWindow && !order.estimator) {
       // Each estimator has its own window: a get_window of all answers for each.
       for (EstimatorKind kind : kAllEstimators) {
@@ -104,7 +103,7 @@ ControlResponse ControlDesk::answer(const ControlRequest& request, VehicleSessio
         answer.refusal = Refusal{RefusalCode::InvalidValue, outcome.reason};
       } else {
         spdlog::info("vehicle '{}': {} {} -> window {}, {}", request.vehicle_id, wire::commandName(*wire::commandFromCode(request.command)),
-                     targetName(order), Window::ofSeconds(outcome.window_s).label(), outcome.enabled ? "enabled" : "disabled");
+                     targetName(order), outcome.window ? outcome.window->label() : "none", outcome.enabled ? "enabled" : "disabled");
       }
     }
   }

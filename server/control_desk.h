@@ -36,7 +36,7 @@ struct ControlReply {
   std::uint8_t estimator = 0;  // the code answered for: the request's, or one estimator of "all"
   bool ok = false;
   std::string reason;          // empty when ok
-  double window_s = 0;         // in force afterwards: seconds, infinity = batch, 0 for a filter
+  std::optional<Window> window;  // in force afterwards (none for a filter)
   bool enabled = false;
   GpsNanos newest_epoch = 0;   // the vehicle's newest processed epoch (0: none, or no session)
 };

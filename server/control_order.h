@@ -5,6 +5,7 @@
 #include <string>
 
 #include "solver/estimation/estimator.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -14,13 +15,13 @@ enum class ControlCommand { GetWindow, SetWindow, Enable, Disable, Reset, GetPro
 struct ControlOrder {
   ControlCommand command = ControlCommand::GetWindow;
   std::optional<EstimatorKind> estimator;  // nullopt: all four
-  double window_s = 0;                     // SetWindow: seconds, infinity = batch
+  std::optional<Window> window;            // SetWindow's (none for the other commands)
 };
 
 struct ControlOutcome {
   bool ok = false;
   std::string reason;   // empty when ok
-  double window_s = 0;  // window in force afterwards (infinity = batch; 0 for a filter)
+  std::optional<Window> window;  // in force afterwards (none for a filter, which has no window)
   bool enabled = false;
 };
 

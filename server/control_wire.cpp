@@ -32,7 +32,7 @@ OwnedSample<canyon_v1_ControlReply> makeControlReply(const ControlRequest& reque
   out->estimator = reply.estimator;
   out->ok = reply.ok;
   copyTruncated(out->reason, reply.reason);
-  const wire::WireWindow window = wire::windowToWire(Window::ofSeconds(reply.window_s));
+  const wire::WireWindow window = wire::windowToWire(reply.window);
   out->batch = window.batch;
   out->window_s = window.window_s;
   out->enabled = reply.enabled;

@@ -67,8 +67,11 @@ std::string journalBody(const ControlOrder& order) {
     if (c.command == order.command) name = c.name;
   if (!name) throw std::invalid_argument("only state-changing control orders are journaled");
   const std::string target = order.estimator ? std::string(estimatorName(*order.estimator)) : "all";
-  // fmt writes a double in its shortest round-trip form ("inf" for batch).
-  return fmt::format("{} {} {}", name, target, order.window_s);
+  // The window field: seconds in their shortest round-trip form, "inf" for batch, 0 for the
+  // commands that carry none.
+  if (!order.window) return fmt::format("{} {} 0", name, target);
+  if (order.window->isBatch()) return fmt::format("{} {} inf", name, target);
+  return fmt::format("{} {} {}", name, target, order.window->seconds());
 }
 
 std::optional<ControlOrder> controlFromJournal(const std::string& body, std::string& why) {
@@ -93,15 +96,20 @@ std::optional<ControlOrder> controlFromJournal(const std::string& body, std::str
       return std::nullopt;
     }
   }
-  if (window == "inf") {
-    order.window_s = std::numeric_limits<double>::infinity();
-  } else {
-    const auto [end, ec] = std::from_chars(window.data(), window.data() + window.size(), order.window_s);
-    if (ec != std::errc() || end != window.data() + window.size() || !std::isfinite(order.window_s)) {
+  double seconds = std::numeric_limits<double>::infinity();
+  if (window != "inf") {
+    const auto [end, ec] = std::from_chars(window.data(), window.data() + window.size(), seconds);
+    if (ec != std::errc() || end != window.data() + window.size() || !std::isfinite(seconds)) {
       why = fmt::format("control entry '{}': window '{}' is not a number", body, window);
       return std::nullopt;
     }
   }
+  if (order.command != ControlCommand::SetWindow) return order;  // the field carries nothing
+  if (!(seconds >= 0)) {
+    why = fmt::format("control entry '{}': window '{}' is not seconds >= 0 or inf (batch)", body, window);
+    return std::nullopt;
+  }
+  order.window = Window::ofSeconds(seconds);
   return order;
 }
 

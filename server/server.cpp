@@ -283,7 +283,7 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
     const bool pseudoranges = epoch.source == GnssSource::Pseudoranges;
     const char* topic = pseudoranges ? topics::kPseudorangeEpoch : topics::kPositionFix;
     for (const EstimatorOutcome& e : epoch.estimators) {
-      OutputContext context{id, e.kind, e.window_s, pseudoranges ? v.session.systemsSeen() : std::uint8_t{0}};
+      OutputContext context{id, e.kind, e.window, pseudoranges ? v.session.systemsSeen() : std::uint8_t{0}};
       const EpochResult& r = e.result;
       if (r.refusal) {
         diagnose(&v, topic, WireHeader{id, epoch.time, epoch.seq}, wire::diagnosticCode(r.refusal->code),
@@ -310,7 +310,7 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
 
 void Server::publishRetired(Vehicle& v, const std::vector<RetiredWindow>& retired) {
   for (const RetiredWindow& w : retired) {
-    const OutputContext context{v.session.id(), w.kind, w.window_s, w.clock_mask};
+    const OutputContext context{v.session.id(), w.kind, w.window, w.clock_mask};
     for (const StateEstimate& s : w.states) final_writer_.write(makeFinalState(context, s, v.final_seq++));
   }
 }
@@ -372,9 +372,7 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
       canyon_v1_EstimatorStatus& e = status->estimators._buffer[i];
       e.estimator = wireEstimatorCode(states[i].kind);
       e.enabled = states[i].enabled;
-      // A filter has no window: its fields stay batch = false, window_s = 0.
-      const wire::WireWindow window =
-          isFactorGraph(states[i].kind) ? wire::windowToWire(Window::ofSeconds(states[i].window_s)) : wire::WireWindow{};
+      const wire::WireWindow window = wire::windowToWire(states[i].window);
       e.batch = window.batch;
       e.window_s = window.window_s;
       e.states = static_cast<std::uint32_t>(states[i].states);

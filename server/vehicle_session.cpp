@@ -2,9 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-#include <limits>
-
 #include "solver/estimation/fgo_estimator.h"
 
 namespace canyon {
@@ -34,7 +31,7 @@ void VehicleSession::retire(EstimatorKind kind) {
   const Slot& s = slot(kind);
   if (!s.estimator || !isFactorGraph(kind)) return;
   const std::uint8_t mask = couplingOf(kind) == Coupling::Tight ? systems_seen_ : std::uint8_t{0};
-  RetiredWindow r{kind, s.windowSeconds(), mask, s.estimator->heldStates()};
+  RetiredWindow r{kind, *s.window, mask, s.estimator->heldStates()};  // a factor graph always has one
   if (!r.states.empty()) retired_.push_back(std::move(r));
 }
 
@@ -116,7 +113,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
     if (!s.estimator || couplingOf(kind) != wanted) continue;
     EstimatorOutcome e;
     e.kind = kind;
-    e.window_s = s.windowSeconds();
+    e.window = s.window;
     if (const auto* pr = std::get_if<PseudorangeEpoch>(&epoch.data)) {
       e.result = s.estimator->addPseudoranges(*pr);
     } else {
@@ -132,7 +129,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
   step.epochs.push_back(std::move(outcome));
 }
 
-double VehicleSession::window(EstimatorKind kind) const { return slot(kind).windowSeconds(); }
+std::optional<Window> VehicleSession::window(EstimatorKind kind) const { return slot(kind).window; }
 
 const Estimator* VehicleSession::estimator(EstimatorKind kind) const { return slot(kind).estimator.get(); }
 
@@ -140,12 +137,12 @@ ControlOutcome VehicleSession::describe(std::optional<EstimatorKind> kind) const
   ControlOutcome out;
   out.ok = true;
   if (kind) {
-    out.window_s = slot(*kind).windowSeconds();
+    out.window = slot(*kind).window;
     out.enabled = slot(*kind).estimator != nullptr;
     return out;
   }
   // All four: the window of the factor graphs (fgo-tc's when they differ), enabled if any is.
-  out.window_s = slot(EstimatorKind::FgoTc).windowSeconds();
+  out.window = slot(EstimatorKind::FgoTc).window;
   for (EstimatorKind k : kAllEstimators) out.enabled = out.enabled || slot(k).estimator != nullptr;
   return out;
 }
@@ -170,11 +167,10 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
     case ControlCommand::GetProgress:
       break;
     case ControlCommand::SetWindow: {
-      if (std::isnan(order.window_s) || order.window_s < 0)
-        return refuse(fmt::format("window {} is not a number of seconds >= 0 (or batch)", order.window_s));
+      if (!order.window) return refuse("set_window without a window (seconds or batch)");
       if (order.estimator && !isFactorGraph(*order.estimator))
         return refuse(fmt::format("{} is a filter: it has no window", estimatorName(*order.estimator)));
-      const Window window = Window::ofSeconds(order.window_s);  // checked above
+      const Window window = *order.window;
       for (EstimatorKind k : targets) {
         if (!isFactorGraph(k)) continue;
         Slot& s = slot(k);
@@ -218,7 +214,7 @@ std::vector<EstimatorState> VehicleSession::estimatorStates() const {
     EstimatorState st;
     st.kind = kind;
     st.enabled = s.estimator != nullptr;
-    st.window_s = s.windowSeconds();
+    st.window = s.window;
     st.updates = s.updates;
     st.latency_p50_s = s.latency.percentile(50);
     st.latency_p99_s = s.latency.percentile(99);

@@ -34,7 +34,7 @@ struct SessionOptions {
 struct EstimatorOutcome {
   EstimatorKind kind = EstimatorKind::EkfLc;
   EpochResult result;
-  double window_s = 0;  // in force for this epoch (infinity = batch; 0 for a filter)
+  std::optional<Window> window;  // in force for this epoch (none for a filter)
 };
 
 // One GNSS epoch processed: the outcome of every enabled estimator of its coupling.
@@ -61,7 +61,7 @@ struct SessionStep {
 // are final, so each is published as a FinalState like a state that left the window.
 struct RetiredWindow {
   EstimatorKind kind = EstimatorKind::FgoTc;
-  double window_s = 0;  // in force when it stopped (infinity = batch)
+  Window window = Window::batch();  // in force when it stopped
   std::uint8_t clock_mask = 0;  // systemsSeen() when it stopped, for a tightly coupled one
   std::vector<StateEstimate> states;  // oldest first
 };
@@ -69,7 +69,7 @@ struct RetiredWindow {
 struct EstimatorState {
   EstimatorKind kind = EstimatorKind::EkfLc;
   bool enabled = false;
-  double window_s = 0;
+  std::optional<Window> window;  // none for a filter
   std::size_t states = 0;
   std::size_t factors = 0;
   std::uint64_t updates = 0;
@@ -106,7 +106,7 @@ class VehicleSession {
 
   std::vector<EstimatorState> estimatorStates() const;  // the four kinds, in kind order
   const Estimator* estimator(EstimatorKind kind) const;  // nullptr when disabled
-  double window(EstimatorKind kind) const;                // infinity = batch; 0 for a filter
+  std::optional<Window> window(EstimatorKind kind) const;  // none for a filter
   GpsNanos newestEpochTime() const { return newest_epoch_time_; }
   // Bit i set: system i (GnssSystem order) appeared in this vehicle's pseudorange epochs.
   std::uint8_t systemsSeen() const { return systems_seen_; }
@@ -117,7 +117,6 @@ class VehicleSession {
   struct Slot {
     std::unique_ptr<Estimator> estimator;  // null: disabled
     std::optional<Window> window;          // a factor graph's, kept while it is disabled; none for a filter
-    double windowSeconds() const { return window ? window->seconds() : 0.0; }  // the reports' form
     LatencyWindow latency;
     std::uint64_t updates = 0;
   };

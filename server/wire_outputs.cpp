@@ -6,6 +6,7 @@
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
 #include "idl/conversions/system_code.h"
+#include "idl/conversions/window.h"
 #include "server/estimator_codes.h"
 #include "solver/geodesy.h"
 
@@ -24,8 +25,9 @@ double varianceOrUnknown(double v) { return std::isfinite(v) && v >= 0 ? v : kNo
 bool tight(EstimatorKind kind) { return couplingOf(kind) == Coupling::Tight; }
 
 void putWindow(const OutputContext& c, double& window_s, bool& batch) {
-  batch = isFactorGraph(c.kind) && std::isinf(c.window_s);
-  window_s = batch ? 0.0 : c.window_s;
+  const wire::WireWindow w = wire::windowToWire(c.window);
+  batch = w.batch;
+  window_s = w.window_s;
 }
 
 canyon_v1_WindowState windowState(const OutputContext& c, const StateEstimate& e) {

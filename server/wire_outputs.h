@@ -3,6 +3,7 @@
 // or infinite on the wire: a batch window travels as batch = true with window_s = 0, and variances
 // the estimators did not compute (every state's but the newest's) travel as -1.
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "idl/owned_sample.h"
 #include "server/gnss_epoch.h"
 #include "solver/estimation/estimator.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -17,7 +19,7 @@ namespace canyon {
 struct OutputContext {
   std::string_view vehicle_id;
   EstimatorKind kind = EstimatorKind::EkfLc;
-  double window_s = 0;         // infinity = batch
+  std::optional<Window> window;  // none for a filter
   std::uint8_t clock_mask = 0;  // systems whose clock bias is estimated (tight coupling)
 };
 

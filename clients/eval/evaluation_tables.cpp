@@ -6,12 +6,6 @@
 
 namespace canyon {
 
-std::string columnLabel(const EstimatorRun& run) {
-  std::string label(estimatorName(run.kind));
-  if (isFactorGraph(run.kind)) label += " " + windowLabel(run.window_s);
-  return label;
-}
-
 Table2 table2(const LoadedRecording& recording, const std::vector<GroundTruth>& truth, bool fixed_only) {
   Table2 t;
   for (const EstimatorRun& r : recording.runs) {
@@ -30,12 +24,15 @@ std::vector<SweepColumn> sweepTable(const std::vector<LoadedRecording>& recordin
     if (!run)
       throw EvalInputError(fmt::format("{}: no {} estimates for the window sweep", rec.directory,
                                        estimatorName(estimator)));
+    if (!run->window)
+      throw EvalInputError(fmt::format("{}: {} has no window to sweep (a filter)", rec.directory,
+                                       estimatorName(estimator)));
     SweepColumn c;
     c.directory = rec.directory;
-    c.window_s = run->window_s;
-    std::string label = windowLabel(run->window_s);
+    c.window = *run->window;
+    std::string label = c.window.label();
     for (const SweepColumn& other : sweep)
-      if (other.window_s == c.window_s) label += " (" + rec.directory + ")";
+      if (other.window == c.window) label += " (" + rec.directory + ")";
     c.realtime = evaluateRun(*run, truth, EstimateKind::RealTime, fixed_only, label);
     c.smoothed = evaluateRun(*run, truth, EstimateKind::Smoothed, fixed_only, label);
     sweep.push_back(std::move(c));

@@ -17,9 +17,6 @@ inline constexpr const char* kSmoothedNote =
     "Smoothed FGO states were estimated with later data than the real-time ones; compare them with the "
     "filtered EKF only with that in mind.";
 
-// "ekf-tc", "fgo-tc 30 s", "fgo-lc batch".
-std::string columnLabel(const EstimatorRun& run);
-
 struct Table2 {
   std::vector<ComparisonColumn> realtime;  // every estimator in the recording
   std::vector<ComparisonColumn> smoothed;  // the FGOs only
@@ -28,7 +25,7 @@ Table2 table2(const LoadedRecording& recording, const std::vector<GroundTruth>& 
 
 struct SweepColumn {
   std::string directory;
-  double window_s = 0;
+  Window window = Window::batch();
   ComparisonColumn realtime, smoothed;  // labelled by window ("5 s", "batch")
 };
 // One column per recording for `estimator` (a factor graph), in the order given. A recording

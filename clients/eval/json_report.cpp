@@ -25,7 +25,7 @@ std::string str(std::string_view s) {
 
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
 
-std::string window(double w) { return std::isinf(w) ? str("batch") : num(w); }
+std::string window(const Window& w) { return w.isBatch() ? str("batch") : num(w.seconds()); }
 
 std::string column(const ComparisonColumn& c) {
   return fmt::format(
@@ -77,7 +77,7 @@ std::string jsonReport(const EvalReport& r) {
            list(r.sweep,
                 [](const SweepColumn& c) {
                   return fmt::format("{{\"recording\": {}, \"window_s\": {}, \"realtime\": {}, \"smoothed\": {}}}",
-                                     str(c.directory), window(c.window_s), column(c.realtime), column(c.smoothed));
+                                     str(c.directory), window(c.window), column(c.realtime), column(c.smoothed));
                 },
                 "    ") +
            "\n  },\n";

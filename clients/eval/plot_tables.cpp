@@ -119,8 +119,8 @@ void writeSweepErrors(const std::string& path, const std::vector<GroundTruth>& t
   CsvOut out(path, "window,kind,time_s,error_m");
   for (const LoadedRecording& rec : sweep) {
     const EstimatorRun* run = rec.find(estimator);
-    if (!run) continue;
-    const std::string window = windowLabel(run->window_s);
+    if (!run || !run->window) continue;  // sweepTable already said why
+    const std::string window = run->window->label();
     for (const auto& [kind, estimates] : {std::pair{"realtime", &run->realtime}, std::pair{"smoothed", &run->smoothed}})
       for (const EpochError& e : horizontalErrors(sortedPositions(*estimates), truth, frame.fixed_only))
         out.row("{},{},{},{}", window, kind, secondsBetween(frame.time_origin, e.time), e.horizontal);

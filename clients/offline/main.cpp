@@ -90,13 +90,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<double> sweep;
+  std::vector<Window> sweep;
   if (!sweep_text.empty()) {
     std::stringstream ss(sweep_text);
     std::string item;
     while (std::getline(ss, item, ',')) {
       try {
-        sweep.push_back(Window::parse(item).seconds());
+        sweep.push_back(Window::parse(item));
       } catch (const std::invalid_argument& e) {
         std::cerr << "canyon-offline: --sweep: " << e.what() << "\n";
         return 2;
@@ -123,8 +123,7 @@ int main(int argc, char** argv) {
     if (!r.refused.empty())
       std::cerr << fmt::format("{}: {} epochs not processed (first: {})\n", estimatorName(r.kind), r.refused.size(),
                                r.refused.front());
-    std::string label(estimatorName(r.kind));
-    if (isFactorGraph(r.kind)) label += " " + windowLabel(r.window_s);
+    const std::string label = columnLabel(r);
     realtime.push_back(evaluateRun(r, run.truth, EstimateKind::RealTime, fixed_only, label));
     if (isFactorGraph(r.kind)) smoothed.push_back(evaluateRun(r, run.truth, EstimateKind::Smoothed, fixed_only, label));
   }
@@ -132,9 +131,7 @@ int main(int argc, char** argv) {
   if (timing) {
     std::vector<TimingRow> rows;
     for (const EstimatorRun& r : run.runs) {
-      std::string label(estimatorName(r.kind));
-      if (isFactorGraph(r.kind)) label += " " + windowLabel(r.window_s);
-      rows.push_back({label, summarize(r.update_times)});
+      rows.push_back({columnLabel(r), summarize(r.update_times)});
     }
     std::cout << formatTimingTable("Time per update:", rows) << "\n";
   }
@@ -162,13 +159,13 @@ int main(int argc, char** argv) {
 
   if (!sweep.empty()) {
     std::vector<ComparisonColumn> sweep_rt, sweep_sm;
-    for (double w : sweep) {
+    for (const Window& w : sweep) {
       OfflineRunOptions o;
       o.estimators = {EstimatorKind::FgoTc};
-      o.window = Window::ofSeconds(w);
+      o.window = w;
       const OfflineRun r = runOffline(log.records, options, o);
-      sweep_rt.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::RealTime, fixed_only, windowLabel(w)));
-      sweep_sm.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::Smoothed, fixed_only, windowLabel(w)));
+      sweep_rt.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::RealTime, fixed_only, w.label()));
+      sweep_sm.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::Smoothed, fixed_only, w.label()));
     }
     std::cout << formatComparison("FGO-TC window sweep, real-time estimates:", sweep_rt) << "\n";
     std::cout << formatComparison("FGO-TC window sweep, smoothed estimates:", sweep_sm) << "\n";

@@ -73,7 +73,7 @@ void Recorder::handle(const canyon_v1_Estimate& s, const dds_sample_info_t& info
     return refuse("Estimate", e);
   }
   const auto key = std::make_pair(row.vehicle_id, s.estimator);
-  window_in_force_[key] = row.window_s;
+  window_in_force_[key] = row.window;
   auto& frames = frames_[key];
   frames[row.time] = *row.geodetic;
   if (frames.size() > kFramesKept) frames.erase(frames.begin());
@@ -91,7 +91,7 @@ void Recorder::handle(const canyon_v1_Estimate& s, const dds_sample_info_t& info
 void Recorder::handle(const canyon_v1_FinalState& s) {
   const auto it = window_in_force_.find({std::string(boundedView(s.vehicle_id)), s.estimator});
   try {
-    store(finalStateRow(s, it == window_in_force_.end() ? 0.0 : it->second), counts_.final_states);
+    store(finalStateRow(s, it == window_in_force_.end() ? std::nullopt : it->second), counts_.final_states);
   } catch (const std::invalid_argument& e) {
     refuse("FinalState", e);
   }
@@ -160,7 +160,7 @@ void Recorder::handle(const canyon_v1_Status& s) {
   // (TRANSIENT_LOCAL) tells it. An estimate seen is newer information and is kept.
   // statusRows gives one row per estimator, in the sample's order, with the window as rows carry it.
   for (std::size_t j = 0; j < rows.size(); ++j)
-    window_in_force_.try_emplace({rows[j].vehicle_id, s.estimators._buffer[j].estimator}, rows[j].window_s);
+    window_in_force_.try_emplace({rows[j].vehicle_id, s.estimators._buffer[j].estimator}, rows[j].window);
 }
 
 std::size_t Recorder::poll(std::chrono::milliseconds wait) {

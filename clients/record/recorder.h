@@ -99,7 +99,7 @@ class Recorder {
   // Recent estimate positions per (vehicle, estimator code): time -> geodetic, bounded.
   std::map<std::pair<std::string, std::uint8_t>, std::map<GpsNanos, Geodetic>> frames_;
   std::map<std::string, Geodetic> newest_frame_;  // per vehicle
-  std::map<std::pair<std::string, std::uint8_t>, double> window_in_force_;
+  std::map<std::pair<std::string, std::uint8_t>, std::optional<Window>> window_in_force_;
   std::deque<PendingResidual> pending_;
   std::map<std::string, GpsNanos> newest_epoch_;  // per vehicle, for epoch counting
   std::uint64_t epochs_ = 0;

@@ -83,7 +83,7 @@ bool SqliteRecording::write(const RecordedEstimate& e) {
   static constexpr int kUpper[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
   for (const auto& [i, j] : kUpper)
     b.real(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
-  b.real(windowToFile(e.window_s));
+  b.real(windowToFile(e.window));
   return insert(b);
 }
 
@@ -101,7 +101,7 @@ bool SqliteRecording::write(const RecordedStatus& s) {
   if (auto why = problemWith(s)) throw std::invalid_argument(fmt::format("{}: refused row: {}", path_, *why));
   begin();
   SqliteStatement& b = insert_status_.reset();
-  b.text(s.vehicle_id).integer(s.time).text(estimatorName(s.estimator)).real(windowToFile(s.window_s));
+  b.text(s.vehicle_id).integer(s.time).text(estimatorName(s.estimator)).real(windowToFile(s.window));
   b.integer(s.states).integer(s.factors).integer(s.received_imu).integer(s.received_gnss).integer(s.received_fix);
   b.integer(s.rejected).real(s.latency_p50_us).real(s.latency_p99_us).integer(s.memory_bytes).real(s.processing_s);
   return insert(b);

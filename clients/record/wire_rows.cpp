@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
 #include "idl/conversions/system_code.h"
+#include "idl/conversions/window.h"
 
 namespace canyon {
 namespace {
@@ -23,7 +23,13 @@ EstimatorKind estimatorKind(std::uint8_t code, const char* topic) {
   return *kind;
 }
 
-double windowOf(bool batch, double window_s) { return batch ? std::numeric_limits<double>::infinity() : window_s; }
+// An EKF has no window, whatever the fields hold.
+std::optional<Window> windowOf(EstimatorKind estimator, bool batch, double window_s, const char* topic) {
+  if (!isFactorGraph(estimator)) return std::nullopt;
+  const auto window = wire::windowFromWire(batch, window_s);
+  if (!window) throw std::invalid_argument(fmt::format("{}: window_s {} is not >= 0 or batch", topic, window_s));
+  return window;
+}
 
 std::string vehicleOf(const char (&id)[33], const char* topic) {
   std::string v(boundedView(id));
@@ -59,11 +65,11 @@ RecordedEstimate estimateRow(const canyon_v1_Estimate& s) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) cov(i, j) = s.position_covariance[3 * i + j];
   if (cov.allFinite()) row.position_covariance = cov;  // NaN on the wire: not computed
-  row.window_s = isFactorGraph(row.estimator) ? windowOf(s.batch, s.window_s) : 0.0;
+  row.window = windowOf(row.estimator, s.batch, s.window_s, "Estimate");
   return checked(std::move(row));
 }
 
-RecordedEstimate finalStateRow(const canyon_v1_FinalState& s, double window_s) {
+RecordedEstimate finalStateRow(const canyon_v1_FinalState& s, const std::optional<Window>& last_published) {
   RecordedEstimate row;
   row.vehicle_id = vehicleOf(s.vehicle_id, "FinalState");
   row.estimator = estimatorKind(s.estimator, "FinalState");
@@ -74,7 +80,7 @@ RecordedEstimate finalStateRow(const canyon_v1_FinalState& s, double window_s) {
   row.velocity = Vec3(w.velocity[0], w.velocity[1], w.velocity[2]);
   setClocks(row, w.clock_mask, w.clock_bias_m);
   if (w.clock_mask != 0) row.clock_drift = w.clock_drift_mps;
-  row.window_s = window_s;
+  row.window = last_published.value_or(Window::ofSeconds(0));
   return checked(std::move(row));
 }
 
@@ -115,7 +121,7 @@ std::vector<RecordedStatus> statusRows(const canyon_v1_Status& s) {
     row.vehicle_id = vehicle;
     row.time = s.time_ns;
     row.estimator = estimatorKind(e.estimator, "Status");
-    row.window_s = isFactorGraph(row.estimator) ? windowOf(e.batch, e.window_s) : 0.0;
+    row.window = windowOf(row.estimator, e.batch, e.window_s, "Status");
     row.states = e.states;
     row.factors = e.factors;
     row.received_imu = s.imu.received;

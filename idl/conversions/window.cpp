@@ -10,6 +10,8 @@ WireWindow windowToWire(const Window& window) {
   return window.isBatch() ? WireWindow{true, 0.0} : WireWindow{false, window.seconds()};
 }
 
+WireWindow windowToWire(const std::optional<Window>& window) { return window ? windowToWire(*window) : WireWindow{}; }
+
 std::optional<Window> windowFromWire(bool batch, double window_s) {
   if (batch) return Window::batch();
   if (!(std::isfinite(window_s) && window_s >= 0)) return std::nullopt;

@@ -14,6 +14,8 @@ struct WireWindow {
 };
 
 WireWindow windowToWire(const Window& window);
+// A filter's none travels as batch false, window_s 0.
+WireWindow windowToWire(const std::optional<Window>& window);
 // nullopt for a window_s that is not seconds >= 0 (with batch unset).
 std::optional<Window> windowFromWire(bool batch, double window_s);
 // The window a reply or status carries for an estimator code: nullopt for a filter (EKF-LC,

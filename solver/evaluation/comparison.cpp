@@ -4,9 +4,13 @@
 
 #include <cmath>
 
-#include "solver/window.h"
-
 namespace canyon {
+
+std::string columnLabel(const EstimatorRun& run) {
+  std::string label(estimatorName(run.kind));
+  if (run.window) label += " " + run.window->label();
+  return label;
+}
 
 ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTruth>& truth, EstimateKind kind,
                              bool fixed_only, std::string label) {
@@ -19,11 +23,6 @@ ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTr
   c.seconds = run.seconds;
   c.epochs = run.epochs;
   return c;
-}
-
-std::string windowLabel(double window_s) {
-  if (!std::isfinite(window_s)) return "batch";  // recordings may hold NaN or -infinity for batch
-  return Window::ofSeconds(window_s).label();
 }
 
 std::string formatComparison(const std::string& title, const std::vector<ComparisonColumn>& columns) {

@@ -18,12 +18,13 @@ struct ComparisonColumn {
   int epochs = 0;
 };
 
+// A run's column label: "ekf-tc", "fgo-tc 30 s", "fgo-lc batch" (the window in force at the end).
+std::string columnLabel(const EstimatorRun& run);
+
 ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTruth>& truth, EstimateKind kind,
                              bool fixed_only = false, std::string label = {});
 
 // Rows: mean, std, RMS, 95%, max, epochs, used time; one column per entry.
 std::string formatComparison(const std::string& title, const std::vector<ComparisonColumn>& columns);
-
-std::string windowLabel(double window_s);  // "5 s" or "batch"
 
 }  // namespace canyon

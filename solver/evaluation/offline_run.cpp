@@ -105,8 +105,7 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   }
   for (size_t i = 0; i < estimators.size(); ++i) {
     EstimatorRun& run = out.runs[i];
-    const std::optional<Window> window = estimators[i]->window();
-    run.window_s = window ? window->seconds() : 0.0;
+    run.window = estimators[i]->window();
     if (isFactorGraph(run.kind)) {
       for (const StateEstimate& s : estimators[i]->heldStates()) run.smoothed.push_back(s);
     } else {

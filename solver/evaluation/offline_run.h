@@ -18,7 +18,7 @@ namespace canyon {
 
 struct EstimatorRun {
   EstimatorKind kind;
-  double window_s = 0;                    // window in force at the end (FGO)
+  std::optional<Window> window;           // in force at the end (none for a filter)
   std::vector<StateEstimate> realtime;    // newest state at each processed epoch
   std::vector<StateEstimate> smoothed;    // final estimate of every state (FGO); equals realtime for the EKF
   std::vector<EpochResiduals> residuals;  // at the real-time estimate, one per processed epoch

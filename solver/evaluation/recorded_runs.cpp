@@ -40,7 +40,7 @@ RecordedEstimate estimateRow(const StateEstimate& s, const EstimatorRun& run, Es
     e.clock_drift = s.state[StateLayout::kClockDrift];
   }
   if (s.position_covariance.allFinite()) e.position_covariance = s.position_covariance;
-  e.window_s = isFactorGraph(run.kind) ? run.window_s : 0.0;
+  e.window = run.window;
   return e;
 }
 
@@ -83,7 +83,7 @@ Recording recordingOf(const OfflineRun& run, const std::vector<LogRecord>& input
     status.vehicle_id = options.vehicle_id;
     status.time = r.realtime.empty() ? 0 : r.realtime.back().time;
     status.estimator = r.kind;
-    status.window_s = isFactorGraph(r.kind) ? r.window_s : 0.0;
+    status.window = r.window;
     status.received_imu = imu;
     status.received_gnss = gnss;
     status.received_fix = fixes;
@@ -130,7 +130,7 @@ std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& 
       if (e.position_covariance) s.position_covariance = *e.position_covariance;
       if (e.kind == EstimateRowKind::RealTime) {
         run.realtime.push_back(std::move(s));
-        run.window_s = e.window_s;
+        run.window = e.window;
       } else {
         run.smoothed.push_back(std::move(s));
       }

@@ -32,7 +32,7 @@ std::vector<std::string> vehiclesIn(const Recording& recording);
 
 // One run per estimator that has real-time rows for `vehicle_id`, in kAllEstimators order:
 // realtime and smoothed (final rows; the real-time rows for an EKF) in file order, residuals per
-// epoch, window_s from the last real-time row, epochs = real-time rows, seconds = processing_s of
+// epoch, window from the last real-time row, epochs = real-time rows, seconds = processing_s of
 // the estimator's last status row (NaN when the recording has none).
 std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& vehicle_id);
 

@@ -15,8 +15,11 @@ constexpr double kGeodeticTolerance_m = 0.01;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
-std::optional<std::string> windowProblem(double window_s) {
-  if (std::isnan(window_s) || window_s < 0) return fmt::format("window_s {} is not >= 0 or batch", window_s);
+// Only a factor graph has a window; a filter's none is written as 0, which reads back as none.
+std::optional<std::string> windowProblem(EstimatorKind estimator, const std::optional<Window>& window) {
+  if (isFactorGraph(estimator) && !window) return fmt::format("{} has a window: window_s is missing", estimatorName(estimator));
+  if (!isFactorGraph(estimator) && window)
+    return fmt::format("{} is a filter: it has no window (window_s {})", estimatorName(estimator), window->label());
   return std::nullopt;
 }
 
@@ -59,7 +62,10 @@ bool isOptionalColumn(std::string_view table_file, std::string_view column) {
   return table_file == kStatusFile && column == "processing_s";
 }
 
-double windowToFile(double window_s) { return std::isinf(window_s) ? -1.0 : window_s; }
+double windowToFile(const std::optional<Window>& window) {
+  if (!window) return 0.0;
+  return window->isBatch() ? -1.0 : window->seconds();
+}
 
 std::optional<std::string> problemWith(const RecordedEstimate& e) {
   if (e.vehicle_id.empty()) return "vehicle_id is empty";
@@ -75,7 +81,7 @@ std::optional<std::string> problemWith(const RecordedEstimate& e) {
     if (!c.allFinite()) return "the position covariance must be finite";
     if (c(0, 0) < 0 || c(1, 1) < 0 || c(2, 2) < 0) return "the position covariance has a negative variance";
   }
-  if (auto w = windowProblem(e.window_s)) return w;
+  if (auto w = windowProblem(e.estimator, e.window)) return w;
   if (e.kind == EstimateRowKind::Final && !isFactorGraph(e.estimator))
     return fmt::format("kind final belongs to a factor graph estimator, not {}", estimatorName(e.estimator));
   if (e.geodetic) {
@@ -111,7 +117,7 @@ std::optional<std::string> problemWith(const RecordedResidual& r) {
 std::optional<std::string> problemWith(const RecordedStatus& s) {
   if (s.vehicle_id.empty()) return "vehicle_id is empty";
   if (s.time < 0) return fmt::format("time_ns {} is negative", s.time);
-  if (auto w = windowProblem(s.window_s)) return w;
+  if (auto w = windowProblem(s.estimator, s.window)) return w;
   for (const auto* v : {&s.latency_p50_us, &s.latency_p99_us, &s.processing_s})
     if (*v && !(std::isfinite(**v) && **v >= 0)) return "latencies and processing_s must be finite and >= 0";
   return std::nullopt;

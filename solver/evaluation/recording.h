@@ -5,7 +5,8 @@
 //   residuals: one row per satellite (tight coupling) or per ECEF axis (loose coupling) and epoch;
 //   status:    snapshots of each estimator's window, counts and latencies.
 // canyon-record writes recordings from the server's topics, canyon-offline --record from an
-// offline run; canyon-eval reads either. In memory a batch window is +infinity (-1 in the file).
+// offline run; canyon-eval reads either. In memory a window is a Window (none for a filter); in the
+// file's window_s column batch is -1 and a filter's none is 0.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "solver/estimation/estimator.h"
 #include "solver/geodesy.h"
 #include "solver/measurements.h"
+#include "solver/window.h"
 
 namespace canyon {
 
@@ -34,7 +36,7 @@ struct RecordedEstimate {
   std::array<std::optional<double>, kNumSystems> clock{};  // receiver clock bias per system, m
   std::optional<double> clock_drift;                    // m/s
   std::optional<Mat3> position_covariance;              // ECEF, m^2 (symmetric)
-  double window_s = 0;                                  // +inf: batch; 0: EKF
+  std::optional<Window> window;                         // in force; none for a filter
 };
 
 // A residual row. system is nullopt for a loosely coupled axis (letter L in the file); prn is
@@ -54,7 +56,7 @@ struct RecordedStatus {
   std::string vehicle_id;
   GpsNanos time = 0;
   EstimatorKind estimator = EstimatorKind::EkfLc;
-  double window_s = 0;                        // +inf: batch
+  std::optional<Window> window;               // in force; none for a filter
   std::optional<std::uint64_t> states, factors;
   std::optional<std::uint64_t> received_imu, received_gnss, received_fix, rejected;
   std::optional<double> latency_p50_us, latency_p99_us;
@@ -78,8 +80,8 @@ const std::vector<std::string_view>& statusColumns();
 // Columns a reader accepts when missing (they were added after the first version of the format).
 bool isOptionalColumn(std::string_view table_file, std::string_view column);
 
-// The file's window value: -1 for batch, otherwise seconds.
-double windowToFile(double window_s);
+// The file's window_s value: -1 for batch, 0 for a filter's none, otherwise seconds.
+double windowToFile(const std::optional<Window>& window);
 
 // Why a row could not be written or read back as it is (nullopt: it is valid). The reader and
 // the writer share these checks, so whatever the writer writes reads back.

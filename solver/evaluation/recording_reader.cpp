@@ -35,12 +35,12 @@ EstimatorKind estimatorCell(const CsvTableReader& t) {
   return *k;
 }
 
-// -1 is batch (+infinity in memory).
-double windowCell(const CsvTableReader& t) {
+// -1 is batch; a filter has no window, whatever seconds the cell holds.
+std::optional<Window> windowCell(const CsvTableReader& t, EstimatorKind estimator) {
   const double w = t.real("window_s");
-  if (w == -1) return std::numeric_limits<double>::infinity();
-  if (w < 0) t.failAt("window_s", fmt::format("{} is neither seconds >= 0 nor -1 (batch)", w));
-  return w;
+  if (!(w >= 0 || w == -1)) t.failAt("window_s", fmt::format("{} is neither seconds >= 0 nor -1 (batch)", w));
+  if (!isFactorGraph(estimator)) return std::nullopt;
+  return w == -1 ? Window::batch() : Window::ofSeconds(w);
 }
 
 std::optional<Vec3> vectorCells(const CsvTableReader& t, std::string_view x, std::string_view y, std::string_view z) {
@@ -77,7 +77,7 @@ RecordedEstimate estimateRow(const CsvTableReader& t) {
         t.real("cov_xz"), t.real("cov_yz"), t.real("cov_zz");
     e.position_covariance = c;
   }
-  e.window_s = windowCell(t);
+  e.window = windowCell(t, e.estimator);
   checkRow(t, e);
   return e;
 }
@@ -108,7 +108,7 @@ RecordedStatus statusRow(const CsvTableReader& t) {
   s.vehicle_id = t.text("vehicle_id");
   s.time = t.integer("time_ns", 0);
   s.estimator = estimatorCell(t);
-  s.window_s = windowCell(t);
+  s.window = windowCell(t, s.estimator);
   s.states = t.optionalCount("states");
   s.factors = t.optionalCount("factors");
   s.received_imu = t.optionalCount("received_imu");

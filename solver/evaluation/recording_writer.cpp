@@ -114,7 +114,7 @@ void RecordingWriter::write(const RecordedEstimate& e) {
   static constexpr int kUpper[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
   for (const auto& [i, j] : kUpper)
     row.optional(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
-  row.number(windowToFile(e.window_s));
+  row.number(windowToFile(e.window));
   emit(estimates_, row.finish());
 }
 
@@ -129,7 +129,7 @@ void RecordingWriter::write(const RecordedResidual& r) {
 void RecordingWriter::write(const RecordedStatus& s) {
   if (auto why = problemWith(s)) throw std::invalid_argument(fmt::format("{}: refused row: {}", status_.path, *why));
   RowText row;
-  row.text(s.vehicle_id).integer(s.time).text(estimatorName(s.estimator)).number(windowToFile(s.window_s));
+  row.text(s.vehicle_id).integer(s.time).text(estimatorName(s.estimator)).number(windowToFile(s.window));
   row.optional(s.states).optional(s.factors).optional(s.received_imu).optional(s.received_gnss);
   row.optional(s.received_fix).optional(s.rejected).optional(s.latency_p50_us).optional(s.latency_p99_us);
   row.optional(s.memory_bytes).optional(s.processing_s);

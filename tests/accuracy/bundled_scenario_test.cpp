@@ -80,21 +80,22 @@ TEST(BundledScenario, BatchSmoothedFgoTcIsMoreAccurateThanEkfTc) {
 }
 
 TEST(BundledScenario, FgoTcWindowSweepDoesNotGetWorseFromOneSecondToBatch) {
-  const double windows[] = {1, 5, 10, 30, std::numeric_limits<double>::infinity()};
+  const Window windows[] = {Window::ofSeconds(1), Window::ofSeconds(5), Window::ofSeconds(10), Window::ofSeconds(30),
+                            Window::batch()};
   std::vector<double> smoothed;
-  for (double w : windows) {
+  for (const Window& w : windows) {
     OfflineRunOptions o;
     o.estimators = {EstimatorKind::FgoTc};
-    o.window = Window::ofSeconds(w);
+    o.window = w;
     const OfflineRun run = runOffline(bundled().records, defaults(), o);
     smoothed.push_back(meanError(run, EstimatorKind::FgoTc, EstimateKind::Smoothed));
-    std::printf("fgo-tc window %s: smoothed 2D mean %.2f m\n", windowLabel(w).c_str(), smoothed.back());
+    std::printf("fgo-tc window %s: smoothed 2D mean %.2f m\n", w.label().c_str(), smoothed.back());
   }
   const double documented[] = {15.78, 12.48, 11.89, 11.64, 11.64};
   for (size_t i = 0; i < smoothed.size(); ++i)
-    expectDocumented(smoothed[i], documented[i], "fgo-tc smoothed mean, window " + windowLabel(windows[i]));
+    expectDocumented(smoothed[i], documented[i], "fgo-tc smoothed mean, window " + windows[i].label());
   for (size_t i = 1; i < smoothed.size(); ++i)
-    EXPECT_LE(smoothed[i], smoothed[i - 1]) << "window " << windowLabel(windows[i]);
+    EXPECT_LE(smoothed[i], smoothed[i - 1]) << "window " << windows[i].label();
   // 30 s holds nearly all the smoothing gain of the batch.
   EXPECT_NEAR(smoothed[3], smoothed[4], 0.005 * smoothed[4]) << "30 s against batch";
 }

@@ -22,12 +22,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string windowLabel(double w) {
-  if (!std::isfinite(w)) return "batch";
-  char text[32];
-  std::snprintf(text, sizeof text, "%g s", w);
-  return text;
-}
+std::string windowLabel(double w) { return Window::ofSeconds(w).label(); }  // infinity: batch
 
 struct Cell {
   Percentiles cpu, wall;

@@ -139,19 +139,19 @@ TEST(EndToEnd, CtlWindowChangeShowsInTheReplyTheNextStatusAndTheRecordedEstimate
   std::optional<GpsNanos> switched_at;
   for (const RecordedEstimate* e : fgo_tc) {
     if (e->time <= newest_before) {
-      EXPECT_EQ(e->window_s, kOldWindow) << "epoch " << e->time << " was published before the request";
-    } else if (e->window_s == kNewWindow && !switched_at) {
+      EXPECT_EQ(e->window, Window::ofSeconds(kOldWindow)) << "epoch " << e->time << " was published before the request";
+    } else if (e->window == Window::ofSeconds(kNewWindow) && !switched_at) {
       switched_at = e->time;
     }
     if (switched_at) {
-      EXPECT_EQ(e->window_s, kNewWindow) << "epoch " << e->time << " after the switch";
+      EXPECT_EQ(e->window, Window::ofSeconds(kNewWindow)) << "epoch " << e->time << " after the switch";
     }
   }
   ASSERT_TRUE(switched_at.has_value()) << "no recorded estimate carries the new window";
-  EXPECT_EQ(fgo_tc.back()->window_s, kNewWindow);
+  EXPECT_EQ(fgo_tc.back()->window, Window::ofSeconds(kNewWindow));
   bool status_shows_it = false;
   for (const auto& s : rec.status)
-    if (s.estimator == EstimatorKind::FgoTc && s.window_s == kNewWindow) status_shows_it = true;
+    if (s.estimator == EstimatorKind::FgoTc && s.window == Window::ofSeconds(kNewWindow)) status_shows_it = true;
   EXPECT_TRUE(status_shows_it) << "status.csv never shows the new window";
 
   // The recorded final states against the offline runner with the change before the switch epoch.

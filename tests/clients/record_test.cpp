@@ -89,7 +89,7 @@ TEST_F(RecordTest, StopsByItselfAfterTheFgoTcEpochsWithEveryRowOfThem) {
   EXPECT_EQ(rec.status.size(), 4u);
   for (const auto& e : rec.estimates) {
     if (e.kind != EstimateRowKind::RealTime) continue;
-    EXPECT_EQ(e.window_s, isFactorGraph(e.estimator) ? 30.0 : 0.0);
+    EXPECT_EQ(e.window, isFactorGraph(e.estimator) ? std::optional<Window>(Window::ofSeconds(30)) : std::nullopt);
     EXPECT_EQ(e.clock[0].has_value(), couplingOf(e.estimator) == Coupling::Tight);
     ASSERT_TRUE(e.position_covariance.has_value());
     EXPECT_EQ((*e.position_covariance)(1, 1), 4.0);
@@ -220,7 +220,7 @@ TEST_F(RecordTest, FinalStatesOfAVehicleWhoseEstimatesItNeverSawCarryTheWindowOf
   ASSERT_FALSE(rec.status.empty());
   ASSERT_EQ(rec.estimates.size(), 1u);
   EXPECT_EQ(rec.estimates[0].kind, EstimateRowKind::Final);
-  EXPECT_EQ(rec.estimates[0].window_s, 30.0);
+  EXPECT_EQ(rec.estimates[0].window, Window::ofSeconds(30.0));
 }
 
 TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt) {
@@ -244,18 +244,18 @@ TEST_F(RecordTest, WindowSetWithCtlShowsInTheNextStatusAndInTheEstimatesAfterIt)
   for (const auto& e : rec.estimates) {
     if (e.kind != EstimateRowKind::RealTime) continue;
     if (e.estimator == EstimatorKind::FgoTc) {
-      EXPECT_EQ(e.window_s, e.time <= kT0 + 2 * kSecond ? 30.0 : 10.0) << e.time;
+      EXPECT_EQ(e.window, Window::ofSeconds(e.time <= kT0 + 2 * kSecond ? 30.0 : 10.0)) << e.time;
       ++checked;
     }
     if (e.estimator == EstimatorKind::FgoLc) {
-      EXPECT_EQ(e.window_s, 30.0);
+      EXPECT_EQ(e.window, Window::ofSeconds(30.0));
     }
   }
   EXPECT_EQ(checked, 4);
-  std::vector<double> fgo_tc_status;
+  std::vector<std::optional<Window>> fgo_tc_status;
   for (const auto& s : rec.status)
-    if (s.estimator == EstimatorKind::FgoTc) fgo_tc_status.push_back(s.window_s);
-  EXPECT_EQ(fgo_tc_status, (std::vector<double>{30.0, 10.0}));
+    if (s.estimator == EstimatorKind::FgoTc) fgo_tc_status.push_back(s.window);
+  EXPECT_EQ(fgo_tc_status, (std::vector<std::optional<Window>>{Window::ofSeconds(30), Window::ofSeconds(10)}));
 }
 
 // The Status topic keeps one snapshot per writer; the recorder must still record every snapshot

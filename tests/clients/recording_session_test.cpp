@@ -24,7 +24,7 @@ RecordedEstimate estimate(GpsNanos t, double x = 6.4e6) {
   e.estimator = EstimatorKind::FgoTc;
   e.time = t;
   e.position = Vec3(x, 1.0, 2.0);
-  e.window_s = 10;
+  e.window = Window::ofSeconds(10);
   return e;
 }
 
@@ -33,7 +33,7 @@ RecordedStatus status(GpsNanos t) {
   s.vehicle_id = "car1";
   s.time = t;
   s.estimator = EstimatorKind::FgoTc;
-  s.window_s = std::numeric_limits<double>::infinity();
+  s.window = Window::batch();
   s.received_imu = 10;
   return s;
 }
@@ -77,7 +77,7 @@ TEST(RecordingSession, AppendKeepsEveryRowAndContinuesAfterThem) {
   ASSERT_EQ(back.estimates.size(), 3u);
   EXPECT_EQ(back.estimates[0].time, 1);
   EXPECT_EQ(back.estimates[2].time, 3);
-  EXPECT_TRUE(std::isinf(back.status[0].window_s));
+  EXPECT_EQ(back.status[0].window, Window::batch());
   EXPECT_FALSE(fs::exists(fs::path(dir) / ".canyon-record-append"));
 }
 

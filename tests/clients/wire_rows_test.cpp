@@ -31,15 +31,15 @@ OwnedSample<canyon_v1_Estimate> sampleEstimate(std::uint8_t estimator) {
 
 TEST(WireRows, FgoEstimateCarriesItsWindowAndBatchBecomesInfinity) {
   auto s = sampleEstimate(canyon_v1_ESTIMATOR_FGO_TC);
-  EXPECT_EQ(estimateRow(*s).window_s, 10.0);
+  EXPECT_EQ(estimateRow(*s).window, Window::ofSeconds(10.0));
   s->batch = true;
-  EXPECT_TRUE(std::isinf(estimateRow(*s).window_s));
+  EXPECT_EQ(estimateRow(*s).window, Window::batch());
 }
 
-TEST(WireRows, EkfEstimateHasWindowZeroWhateverTheWireSays) {
+TEST(WireRows, EkfEstimateHasNoWindowWhateverTheWireSays) {
   auto s = sampleEstimate(canyon_v1_ESTIMATOR_EKF_LC);
   s->window_s = 7;
-  EXPECT_EQ(estimateRow(*s).window_s, 0.0);
+  EXPECT_FALSE(estimateRow(*s).window.has_value());
 }
 
 TEST(WireRows, ClockMaskSelectsTheEstimatedClocks) {
@@ -122,13 +122,13 @@ TEST(WireRows, FinalStateIsAFinalRowWithoutCovarianceAndWithTheGivenWindow) {
   s->time_ns = 5;
   s->state.position[0] = 6.4e6;
   s->state.position_variance[0] = 3;
-  const RecordedEstimate row = finalStateRow(*s, 20);
+  const RecordedEstimate row = finalStateRow(*s, Window::ofSeconds(20));
   EXPECT_EQ(row.kind, EstimateRowKind::Final);
-  EXPECT_EQ(row.window_s, 20);
+  EXPECT_EQ(row.window, Window::ofSeconds(20));
   EXPECT_FALSE(row.position_covariance.has_value());
   EXPECT_FALSE(row.clock_drift.has_value());  // LC: no clocks
   s->estimator = canyon_v1_ESTIMATOR_EKF_LC;  // an EKF has no final states
-  EXPECT_THROW(finalStateRow(*s, 0), std::invalid_argument);
+  EXPECT_THROW(finalStateRow(*s, Window::ofSeconds(0)), std::invalid_argument);
 }
 
 TEST(WireRows, StatusGivesOneRowPerEstimatorWithRejectedSummedOverTopics) {
@@ -147,8 +147,8 @@ TEST(WireRows, StatusGivesOneRowPerEstimatorWithRejectedSummedOverTopics) {
   s->position_fix = {5, 3, 0};
   const auto rows = statusRows(*s);
   ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[0].window_s, 0);
-  EXPECT_TRUE(std::isinf(rows[1].window_s));
+  EXPECT_FALSE(rows[0].window.has_value());
+  EXPECT_EQ(rows[1].window, Window::batch());
   EXPECT_EQ(rows[1].states, 40u);
   EXPECT_EQ(rows[1].rejected, 6u);
   EXPECT_EQ(rows[1].received_imu, 100u);

@@ -35,8 +35,11 @@ bool sameBits(const canyon::JournalEntry& a, const canyon::JournalEntry& b) {
   }
   if (const auto* x = std::get_if<canyon::ControlOrder>(&a)) {
     const auto& y = std::get<canyon::ControlOrder>(b);
-    return x->command == y.command && x->estimator == y.estimator &&
-           std::memcmp(&x->window_s, &y.window_s, sizeof(double)) == 0;
+    if (x->command != y.command || x->estimator != y.estimator || x->window.has_value() != y.window.has_value())
+      return false;
+    if (!x->window) return true;
+    const double a = x->window->seconds(), b = y.window->seconds();
+    return x->window->isBatch() == y.window->isBatch() && std::memcmp(&a, &b, sizeof(double)) == 0;
   }
   return true;  // PublishedMark
 }

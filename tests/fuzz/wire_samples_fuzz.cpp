@@ -12,6 +12,7 @@
 #include "clients/record/wire_rows.h"
 #include "fuzz_bytes.h"
 #include "idl/conversions/measurements.h"
+#include "idl/conversions/window.h"
 
 namespace {
 
@@ -125,7 +126,8 @@ void finalState(FuzzBytes& in) {
   numbers(in, s.state.position_variance, 1);
   numbers(in, s.state.velocity_variance, 1);
   numbers(in, s.state.clock_variance, 1);
-  canyon::finalStateRow(s, in.number(1));
+  const double window_s = in.number(1);
+  canyon::finalStateRow(s, canyon::wire::windowFromWire(in.flag(), window_s));
 }
 
 void residuals(FuzzBytes& in) {

@@ -45,7 +45,6 @@ class TempDir {
   fs::path path_;
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Recording sampleRecording() {
   Recording r;
@@ -62,7 +61,7 @@ Recording sampleRecording() {
   Mat3 cov;
   cov << 4.0, 0.1, -0.2, 0.1, 9.0, 0.3, -0.2, 0.3, 16.0;
   full.position_covariance = cov;
-  full.window_s = kInf;
+  full.window = Window::batch();
   r.estimates.push_back(full);
 
   RecordedEstimate bare;  // only what is required
@@ -70,7 +69,6 @@ Recording sampleRecording() {
   bare.estimator = EstimatorKind::EkfLc;
   bare.time = 0;
   bare.position = Vec3(1, 2, 6.4e6);
-  bare.window_s = 0;
   r.estimates.push_back(bare);
 
   r.residuals.push_back({"v2", EstimatorKind::EkfTc, 5, GnssSystem::BeiDou, 34, -12.75, 3.5, 0.25});
@@ -80,7 +78,7 @@ Recording sampleRecording() {
   s.vehicle_id = "v2";
   s.time = 77;
   s.estimator = EstimatorKind::FgoLc;
-  s.window_s = 30.5;
+  s.window = Window::ofSeconds(30.5);
   s.states = 31;
   s.received_imu = std::numeric_limits<std::uint64_t>::max();
   s.latency_p99_us = 1234.5;
@@ -126,7 +124,7 @@ TEST(Recording, WriteThenReadGivesEveryValueBackBitForBit) {
   EXPECT_EQ(b.clock_drift, a.clock_drift);
   ASSERT_TRUE(b.position_covariance.has_value());
   EXPECT_EQ(*b.position_covariance, *a.position_covariance);
-  EXPECT_TRUE(std::isinf(b.window_s));
+  EXPECT_EQ(b.window, Window::batch());
 
   const RecordedEstimate& bare = read.estimates[1];
   EXPECT_FALSE(bare.velocity.has_value());
@@ -134,7 +132,7 @@ TEST(Recording, WriteThenReadGivesEveryValueBackBitForBit) {
   EXPECT_FALSE(bare.clock_drift.has_value());
   EXPECT_FALSE(bare.position_covariance.has_value());
   for (const auto& c : bare.clock) EXPECT_FALSE(c.has_value());
-  EXPECT_EQ(bare.window_s, 0);
+  EXPECT_FALSE(bare.window.has_value());  // a filter's
 
   EXPECT_EQ(read.residuals[0].system, GnssSystem::BeiDou);
   EXPECT_EQ(read.residuals[0].prn, 34);
@@ -147,7 +145,7 @@ TEST(Recording, WriteThenReadGivesEveryValueBackBitForBit) {
   EXPECT_FALSE(read.residuals[1].sigma.has_value());
 
   const RecordedStatus& s = read.status[0];
-  EXPECT_EQ(s.window_s, 30.5);
+  EXPECT_EQ(s.window, Window::ofSeconds(30.5));
   EXPECT_EQ(s.states, 31u);
   EXPECT_FALSE(s.factors.has_value());
   EXPECT_EQ(s.received_imu, std::numeric_limits<std::uint64_t>::max());
@@ -164,6 +162,12 @@ TEST(Recording, WriterRefusesARowTheReaderWouldRejectAndWritesNothing) {
   EXPECT_THROW(w.write(e), std::invalid_argument);
   e = sampleRecording().estimates[1];
   e.kind = EstimateRowKind::Final;  // an EKF has no window to leave
+  EXPECT_THROW(w.write(e), std::invalid_argument);
+  e = sampleRecording().estimates[1];
+  e.window = Window::ofSeconds(5);  // nor any window: its 0 would read back as none
+  EXPECT_THROW(w.write(e), std::invalid_argument);
+  e = sampleRecording().estimates[0];
+  e.window = std::nullopt;  // a factor graph always has one
   EXPECT_THROW(w.write(e), std::invalid_argument);
   RecordedResidual r = sampleRecording().residuals[0];
   r.system = std::nullopt;  // an axis row for a tightly coupled estimator
@@ -351,7 +355,7 @@ TEST(RecordedRuns, AnOfflineRunThroughARecordingGivesTheSameTable) {
     const EstimatorRun& a = run.runs[i];
     const EstimatorRun& b = back[i];
     ASSERT_EQ(a.kind, b.kind);
-    EXPECT_EQ(a.window_s, b.window_s);
+    EXPECT_EQ(a.window, b.window);
     EXPECT_EQ(a.seconds, b.seconds);
     EXPECT_EQ(a.epochs, b.epochs);
     ASSERT_EQ(a.residuals.size(), b.residuals.size()) << estimatorName(a.kind);

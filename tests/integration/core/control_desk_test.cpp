@@ -52,9 +52,9 @@ TEST(ControlDesk, SetWindowIsExecutedAndTheReplySaysTheWindowNowInForce) {
   EXPECT_FALSE(r.repeated);
   EXPECT_TRUE(r.replies[0].ok) << r.replies[0].reason;
   EXPECT_EQ(r.replies[0].estimator, canyon_v1_ESTIMATOR_FGO_TC);
-  EXPECT_EQ(r.replies[0].window_s, 5.0);
-  EXPECT_EQ(session.window(EstimatorKind::FgoTc), 5.0);
-  EXPECT_EQ(session.window(EstimatorKind::FgoLc), 30.0);
+  EXPECT_EQ(r.replies[0].window, Window::ofSeconds(5.0));
+  EXPECT_EQ(session.window(EstimatorKind::FgoTc), Window::ofSeconds(5.0));
+  EXPECT_EQ(session.window(EstimatorKind::FgoLc), Window::ofSeconds(30.0));
 }
 
 TEST(ControlDesk, BatchTravelsAsTheFlagNotAsAWindowS) {
@@ -65,8 +65,8 @@ TEST(ControlDesk, BatchTravelsAsTheFlagNotAsAWindowS) {
   const ControlResponse r = desk.answer(batch, &session, kServed);
   ASSERT_EQ(r.replies.size(), 1u);
   EXPECT_TRUE(r.replies[0].ok);
-  EXPECT_TRUE(std::isinf(r.replies[0].window_s));
-  EXPECT_TRUE(std::isinf(session.window(EstimatorKind::FgoLc)));
+  EXPECT_EQ(r.replies[0].window, Window::batch());
+  EXPECT_EQ(session.window(EstimatorKind::FgoLc), Window::batch());
 }
 
 TEST(ControlDesk, GetWindowOfAllAnswersForEachEstimator) {
@@ -82,8 +82,8 @@ TEST(ControlDesk, GetWindowOfAllAnswersForEachEstimator) {
     EXPECT_TRUE(r.replies[i].ok);
     EXPECT_TRUE(r.replies[i].enabled);
   }
-  EXPECT_EQ(r.replies[2].window_s, 30.0) << "fgo-lc kept its window";
-  EXPECT_EQ(r.replies[3].window_s, 5.0) << "fgo-tc has the new one";
+  EXPECT_EQ(r.replies[2].window, Window::ofSeconds(30.0)) << "fgo-lc kept its window";
+  EXPECT_EQ(r.replies[3].window, Window::ofSeconds(5.0)) << "fgo-tc has the new one";
 }
 
 TEST(ControlDesk, MalformedRequestsAreRefusedWithTheirCodeAndChangeNothing) {
@@ -110,8 +110,8 @@ TEST(ControlDesk, MalformedRequestsAreRefusedWithTheirCodeAndChangeNothing) {
   ASSERT_EQ(nan.replies.size(), 1u);
   EXPECT_FALSE(nan.replies[0].ok);
   EXPECT_EQ(nan.replies[0].reason, nan.refusal->reason);
-  EXPECT_EQ(nan.replies[0].window_s, 30.0) << "a known vehicle's refusal still says what is in force";
-  EXPECT_EQ(session.window(EstimatorKind::FgoTc), 30.0);
+  EXPECT_EQ(nan.replies[0].window, Window::ofSeconds(30.0)) << "a known vehicle's refusal still says what is in force";
+  EXPECT_EQ(session.window(EstimatorKind::FgoTc), Window::ofSeconds(30.0));
 }
 
 TEST(ControlDesk, AnUnknownVehicleIsRefusedNamingTheVehiclesServed) {
@@ -150,12 +150,12 @@ TEST(ControlDesk, ARepeatIsAnsweredFromMemoryAndNotExecutedAgain) {
   const ControlResponse again = desk.answer(setWindow(canyon_v1_ESTIMATOR_FGO_TC, 5, 1), &session, kServed);
   EXPECT_TRUE(again.repeated);
   ASSERT_EQ(again.replies.size(), 1u);
-  EXPECT_EQ(again.replies[0].window_s, first.replies[0].window_s);
-  EXPECT_EQ(session.window(EstimatorKind::FgoTc), 8.0);
+  EXPECT_EQ(again.replies[0].window, first.replies[0].window);
+  EXPECT_EQ(session.window(EstimatorKind::FgoTc), Window::ofSeconds(8.0));
   // A new request id from the same client is executed.
   const ControlResponse next = desk.answer(setWindow(canyon_v1_ESTIMATOR_FGO_TC, 5, 2), &session, kServed);
   EXPECT_FALSE(next.repeated);
-  EXPECT_EQ(session.window(EstimatorKind::FgoTc), 5.0);
+  EXPECT_EQ(session.window(EstimatorKind::FgoTc), Window::ofSeconds(5.0));
 }
 
 TEST(ControlDesk, TheLeastRecentlyUsedClientIsForgottenFirst) {
@@ -168,7 +168,7 @@ TEST(ControlDesk, TheLeastRecentlyUsedClientIsForgottenFirst) {
   EXPECT_EQ(desk.rememberedClients(), 2u);
   EXPECT_TRUE(desk.answer(setWindow(canyon_v1_ESTIMATOR_FGO_TC, 1, 1, "a"), &session, kServed).repeated);
   EXPECT_FALSE(desk.answer(setWindow(canyon_v1_ESTIMATOR_FGO_TC, 2, 1, "b"), &session, kServed).repeated);
-  EXPECT_EQ(session.window(EstimatorKind::FgoTc), 2.0) << "b's request was executed again";
+  EXPECT_EQ(session.window(EstimatorKind::FgoTc), Window::ofSeconds(2.0)) << "b's request was executed again";
 }
 
 // (That the reply carries the newest processed epoch is checked over DDS: replay --resume in
@@ -181,7 +181,7 @@ TEST(ControlDesk, GetProgressIsOneReplyForAllAndChangesNothing) {
   ASSERT_EQ(r.replies.size(), 1u);
   EXPECT_TRUE(r.replies[0].ok);
   EXPECT_EQ(r.replies[0].estimator, canyon_v1_ESTIMATOR_ALL);
-  EXPECT_EQ(session.window(EstimatorKind::FgoTc), 30.0);
+  EXPECT_EQ(session.window(EstimatorKind::FgoTc), Window::ofSeconds(30.0));
 }
 
 }  // namespace

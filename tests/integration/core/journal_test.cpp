@@ -78,9 +78,9 @@ bool sameBits(const T& a, const T& b) {
 }
 
 TEST_F(JournalTest, EveryKindOfEntryReadsBackBitForBitAfterAReopen) {
-  const ControlOrder window{ControlCommand::SetWindow, EstimatorKind::FgoTc, 7.25};
-  const ControlOrder batch{ControlCommand::SetWindow, std::nullopt, std::numeric_limits<double>::infinity()};
-  const ControlOrder reset{ControlCommand::Reset, EstimatorKind::EkfLc, 0};
+  const ControlOrder window{ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(7.25)};
+  const ControlOrder batch{ControlCommand::SetWindow, std::nullopt, Window::batch()};
+  const ControlOrder reset{ControlCommand::Reset, EstimatorKind::EkfLc, std::nullopt};
   {
     Journal j(options());
     j.append("car 1", imuAt(1'000'000'001, 5));
@@ -121,9 +121,9 @@ TEST_F(JournalTest, EveryKindOfEntryReadsBackBitForBitAfterAReopen) {
   const auto& w = std::get<ControlOrder>(c.entries[3]);
   EXPECT_EQ(w.command, ControlCommand::SetWindow);
   EXPECT_EQ(w.estimator, EstimatorKind::FgoTc);
-  EXPECT_EQ(w.window_s, 7.25);
+  EXPECT_EQ(w.window, Window::ofSeconds(7.25));
   EXPECT_FALSE(std::get<ControlOrder>(c.entries[4]).estimator);
-  EXPECT_TRUE(std::isinf(std::get<ControlOrder>(c.entries[4]).window_s));
+  EXPECT_EQ(std::get<ControlOrder>(c.entries[4]).window, Window::batch());
   EXPECT_EQ(std::get<ControlOrder>(c.entries[5]).command, ControlCommand::Reset);
   EXPECT_TRUE(std::holds_alternative<PublishedMark>(c.entries[6]));
   EXPECT_EQ(j.read("other").entries.size(), 1u);
@@ -176,7 +176,7 @@ TEST_F(JournalTest, ExpiredSamplesLeaveInBoundedBatchesAndControlOrdersStay) {
   o.retention_s = 10;
   o.compact_batch = 5;
   Journal j(o);
-  j.append("car", ControlOrder{ControlCommand::SetWindow, EstimatorKind::FgoTc, 3.0});
+  j.append("car", ControlOrder{ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(3.0)});
   for (int s = 0; s <= 30; ++s) j.append("car", fixAt(fromSeconds(1000.0 + s), static_cast<std::uint64_t>(s)));
   j.commit();
   EXPECT_EQ(j.rows("car"), 32 - 5) << "one commit deletes at most compact_batch rows";
@@ -203,7 +203,12 @@ TEST_F(JournalTest, BadControlEntriesAreRefusedWithTheReason) {
   EXPECT_NE(why.find("unknown estimator 'gtsam'"), std::string::npos) << why;
   EXPECT_FALSE(controlFromJournal("set-window all 1x", why));
   EXPECT_NE(why.find("not a number"), std::string::npos) << why;
-  EXPECT_THROW(journalBody(ControlOrder{ControlCommand::GetWindow, std::nullopt, 0}), std::invalid_argument);
+  EXPECT_FALSE(controlFromJournal("set-window all -2", why));
+  EXPECT_NE(why.find("not seconds >= 0"), std::string::npos) << why;
+  const auto enable = controlFromJournal("enable all 0", why);
+  ASSERT_TRUE(enable.has_value()) << why;
+  EXPECT_FALSE(enable->window.has_value()) << "only set-window carries a window";
+  EXPECT_THROW(journalBody(ControlOrder{ControlCommand::GetWindow, std::nullopt, std::nullopt}), std::invalid_argument);
 }
 
 // Feeds `records` [from, to) to `session` one step per GNSS epoch (flushing, so nothing waits).
@@ -237,7 +242,7 @@ TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOrigina
   VehicleSession original("car", so);
   original.journalTo(&journal);
   feed(original, records, 0, half / 2);
-  ASSERT_TRUE(original.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 5.0}).ok);
+  ASSERT_TRUE(original.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(5.0)}).ok);
   feed(original, records, half / 2, half);
   journal.commit();
 
@@ -245,7 +250,7 @@ TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOrigina
   const JournalContents contents = journal.read("car");
   ASSERT_TRUE(contents.issues.empty());
   for (const JournalEntry& e : contents.entries) rebuilt.replay(e);
-  EXPECT_EQ(rebuilt.window(EstimatorKind::FgoTc), 5.0) << "the window order was journaled";
+  EXPECT_EQ(rebuilt.window(EstimatorKind::FgoTc), Window::ofSeconds(5.0)) << "the window order was journaled";
   EXPECT_EQ(rebuilt.newestEpochTime(), original.newestEpochTime());
 
   // The IMU the original still held (after its newest epoch) was never processed, so never

@@ -4,15 +4,10 @@
 
 #include "solver/window.h"
 
-#include <cmath>
-#include <limits>
-
 #include "server/vehicle_session.h"
 
 namespace canyon {
 namespace {
-
-constexpr double kBatch = std::numeric_limits<double>::infinity();
 
 SessionOptions defaults() {
   SessionOptions o;
@@ -22,47 +17,49 @@ SessionOptions defaults() {
 
 TEST(SessionControl, SetWindowReportsTheWindowNowInForceAndGetWindowReadsIt) {
   VehicleSession s("car", defaults());
-  const ControlOutcome set = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 10.0});
+  const ControlOutcome set = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(10.0)});
   ASSERT_TRUE(set.ok) << set.reason;
-  EXPECT_EQ(set.window_s, 10.0);
+  EXPECT_EQ(set.window, Window::ofSeconds(10.0));
   EXPECT_TRUE(set.enabled);
   EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::ofSeconds(10));
-  EXPECT_EQ(s.window(EstimatorKind::FgoLc), 30.0) << "only the addressed estimator changes";
-  const ControlOutcome get = s.control({ControlCommand::GetWindow, EstimatorKind::FgoTc, 0});
+  EXPECT_EQ(s.window(EstimatorKind::FgoLc), Window::ofSeconds(30.0)) << "only the addressed estimator changes";
+  const ControlOutcome get = s.control({ControlCommand::GetWindow, EstimatorKind::FgoTc, std::nullopt});
   EXPECT_TRUE(get.ok);
-  EXPECT_EQ(get.window_s, 10.0);
+  EXPECT_EQ(get.window, Window::ofSeconds(10.0));
 }
 
 TEST(SessionControl, BatchForAllSetsEveryFactorGraph) {
   VehicleSession s("car", defaults());
-  const ControlOutcome out = s.control({ControlCommand::SetWindow, std::nullopt, kBatch});
+  const ControlOutcome out = s.control({ControlCommand::SetWindow, std::nullopt, Window::batch()});
   ASSERT_TRUE(out.ok);
-  EXPECT_TRUE(std::isinf(out.window_s));
+  EXPECT_EQ(out.window, Window::batch());
   EXPECT_EQ(s.estimator(EstimatorKind::FgoLc)->window(), Window::batch());
   EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::batch());
 }
 
-TEST(SessionControl, WindowOfAFilterAndNegativeOrNanWindowsAreRefusedWithTheReason) {
+// A negative or NaN window cannot reach the session: Window refuses it (the desk's refusal is
+// tested in control_desk_test).
+TEST(SessionControl, WindowOfAFilterAndASetWindowWithoutAWindowAreRefusedWithTheReason) {
   VehicleSession s("car", defaults());
-  const ControlOutcome ekf = s.control({ControlCommand::SetWindow, EstimatorKind::EkfTc, 10.0});
+  const ControlOutcome ekf = s.control({ControlCommand::SetWindow, EstimatorKind::EkfTc, Window::ofSeconds(10.0)});
   EXPECT_FALSE(ekf.ok);
   EXPECT_NE(ekf.reason.find("ekf-tc is a filter"), std::string::npos) << ekf.reason;
-  const ControlOutcome negative = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, -1.0});
-  EXPECT_FALSE(negative.ok);
-  EXPECT_NE(negative.reason.find(">= 0"), std::string::npos) << negative.reason;
-  EXPECT_EQ(negative.window_s, 30.0) << "the reply carries the window still in force";
-  EXPECT_FALSE(s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, std::nan("")}).ok);
-  EXPECT_EQ(s.window(EstimatorKind::FgoTc), 30.0);
+  EXPECT_FALSE(ekf.window.has_value()) << "a filter has no window to report";
+  const ControlOutcome none = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, std::nullopt});
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.reason.find("without a window"), std::string::npos) << none.reason;
+  EXPECT_EQ(none.window, Window::ofSeconds(30.0)) << "the reply carries the window still in force";
+  EXPECT_EQ(s.window(EstimatorKind::FgoTc), Window::ofSeconds(30.0));
 }
 
 TEST(SessionControl, DisableDropsTheEstimatorEnableStartsItAfreshWithItsWindow) {
   VehicleSession s("car", defaults());
-  ASSERT_TRUE(s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 7.0}).ok);
-  const ControlOutcome off = s.control({ControlCommand::Disable, EstimatorKind::FgoTc, 0});
+  ASSERT_TRUE(s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(7.0)}).ok);
+  const ControlOutcome off = s.control({ControlCommand::Disable, EstimatorKind::FgoTc, std::nullopt});
   EXPECT_TRUE(off.ok);
   EXPECT_FALSE(off.enabled);
   EXPECT_EQ(s.estimator(EstimatorKind::FgoTc), nullptr);
-  const ControlOutcome on = s.control({ControlCommand::Enable, EstimatorKind::FgoTc, 0});
+  const ControlOutcome on = s.control({ControlCommand::Enable, EstimatorKind::FgoTc, std::nullopt});
   EXPECT_TRUE(on.enabled);
   ASSERT_NE(s.estimator(EstimatorKind::FgoTc), nullptr);
   EXPECT_FALSE(s.estimator(EstimatorKind::FgoTc)->initialized());
@@ -80,7 +77,7 @@ TEST(SessionControl, ResetOfTheVehicleLetsTheStreamStartOverAtAnEarlierTime) {
   s.step(now, true, true);
   EXPECT_TRUE(s.addImu(imu, now)) << "the same time again is refused before a reset";
   EXPECT_TRUE(s.addImu(earlier, now)) << "an earlier time is refused before a reset";
-  EXPECT_TRUE(s.control({ControlCommand::Reset, std::nullopt, 0}).ok);
+  EXPECT_TRUE(s.control({ControlCommand::Reset, std::nullopt, std::nullopt}).ok);
   EXPECT_FALSE(s.addImu(earlier, now)) << "after a reset the stream starts over at an earlier time";
   EXPECT_FALSE(s.addImu(imu, now)) << "and goes on from there";
 }

@@ -142,9 +142,9 @@ TEST(SessionMatchesOffline, WindowChangeBetweenEpochsEqualsTheOfflineChangeAtTha
   const auto server = runSession(session, arrivals, [&](std::size_t i) {
     if (recordKind(*arrivals[i].record) != RecordKind::Gnss) return;
     if (epochs_seen++ == 60) {
-      const ControlOutcome out = session.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, 5.0});
+      const ControlOutcome out = session.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(5.0)});
       ASSERT_TRUE(out.ok) << out.reason;
-      EXPECT_EQ(out.window_s, 5.0);
+      EXPECT_EQ(out.window, Window::ofSeconds(5.0));
     }
   });
   auto offlineWithChange = [&](std::vector<WindowChange> changes) {

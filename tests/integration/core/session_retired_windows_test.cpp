@@ -54,11 +54,11 @@ TEST(SessionRetiredWindows, DisableRetiresTheHeldStatesOnce) {
   const std::vector<StateEstimate> held = s.estimator(EstimatorKind::FgoTc)->heldStates();
   ASSERT_GE(held.size(), 10u);
   EXPECT_TRUE(s.takeRetired().empty()) << "nothing retires while the estimators run";
-  ASSERT_TRUE(s.control({ControlCommand::Disable, EstimatorKind::FgoTc, 0}).ok);
+  ASSERT_TRUE(s.control({ControlCommand::Disable, EstimatorKind::FgoTc, std::nullopt}).ok);
   const std::vector<RetiredWindow> retired = s.takeRetired();
   ASSERT_EQ(retired.size(), 1u);
   EXPECT_EQ(retired[0].kind, EstimatorKind::FgoTc);
-  EXPECT_EQ(retired[0].window_s, 10.0);
+  EXPECT_EQ(retired[0].window, Window::ofSeconds(10.0));
   EXPECT_NE(retired[0].clock_mask, 0) << "a tightly coupled window names the systems it estimated clocks of";
   expectSameStates(retired[0].states, held);
   EXPECT_TRUE(s.takeRetired().empty()) << "taken once";
@@ -67,7 +67,7 @@ TEST(SessionRetiredWindows, DisableRetiresTheHeldStatesOnce) {
 TEST(SessionRetiredWindows, ResetOfTheVehicleRetiresEveryFactorGraphFiltersRetireNothing) {
   VehicleSession s("car", window(10));
   feed(s, 15);
-  ASSERT_TRUE(s.control({ControlCommand::Reset, std::nullopt, 0}).ok);
+  ASSERT_TRUE(s.control({ControlCommand::Reset, std::nullopt, std::nullopt}).ok);
   const std::vector<RetiredWindow> retired = s.takeRetired();
   ASSERT_EQ(retired.size(), 2u);
   EXPECT_EQ(retired[0].kind, EstimatorKind::FgoLc);
@@ -86,7 +86,7 @@ TEST(SessionRetiredWindows, FinishRetiresEveryOpenWindowAndStopsTheEstimators) {
   ASSERT_EQ(retired.size(), 2u);
   expectSameStates(retired[0].states, lc);
   expectSameStates(retired[1].states, tc);
-  EXPECT_TRUE(std::isinf(retired[1].window_s));
+  EXPECT_EQ(retired[1].window, Window::batch());
   for (EstimatorKind k : kAllEstimators) EXPECT_EQ(s.estimator(k), nullptr);
   EXPECT_TRUE(s.finish().empty());
 }

@@ -54,6 +54,9 @@ constexpr CommandName kCommands[] = {{ControlCommand::SetWindow, "set-window"},
                                      {ControlCommand::Disable, "disable"},
                                      {ControlCommand::Reset, "reset"}};
 
+// A row that does not make an entry (damaged or written by something else).
+Refusal damaged(std::string reason) { return Refusal{RefusalCode::InvalidValue, std::move(reason)}; }
+
 }  // namespace
 
 std::string journalBody(const AlignedSample& sample) {
@@ -74,72 +77,58 @@ std::string journalBody(const ControlOrder& order) {
   return fmt::format("{} {} {}", name, target, order.window->seconds());
 }
 
-std::optional<ControlOrder> controlFromJournal(const std::string& body, std::string& why) {
+OrRefusal<ControlOrder> controlFromJournal(const std::string& body) {
   std::istringstream in(body);
   std::string name, target, window, extra;
-  if (!(in >> name >> target >> window) || (in >> extra)) {
-    why = fmt::format("control entry '{}' is not 'COMMAND ESTIMATOR WINDOW'", body);
-    return std::nullopt;
-  }
+  if (!(in >> name >> target >> window) || (in >> extra))
+    return damaged(fmt::format("control entry '{}' is not 'COMMAND ESTIMATOR WINDOW'", body));
   ControlOrder order;
   bool known = false;
   for (const CommandName& c : kCommands)
     if (name == c.name) order.command = c.command, known = true;
-  if (!known) {
-    why = fmt::format("control entry '{}': unknown command '{}'", body, name);
-    return std::nullopt;
-  }
+  if (!known)
+    return damaged(fmt::format("control entry '{}': unknown command '{}'", body, name));
   if (target != "all") {
     order.estimator = parseEstimatorKind(target);
-    if (!order.estimator) {
-      why = fmt::format("control entry '{}': unknown estimator '{}'", body, target);
-      return std::nullopt;
-    }
+    if (!order.estimator)
+      return damaged(fmt::format("control entry '{}': unknown estimator '{}'", body, target));
   }
   double seconds = std::numeric_limits<double>::infinity();
   if (window != "inf") {
     const auto [end, ec] = std::from_chars(window.data(), window.data() + window.size(), seconds);
-    if (ec != std::errc() || end != window.data() + window.size() || !std::isfinite(seconds)) {
-      why = fmt::format("control entry '{}': window '{}' is not a number", body, window);
-      return std::nullopt;
-    }
+    if (ec != std::errc() || end != window.data() + window.size() || !std::isfinite(seconds))
+      return damaged(fmt::format("control entry '{}': window '{}' is not a number", body, window));
   }
   if (order.command != ControlCommand::SetWindow) return order;  // the field carries nothing
-  if (!(seconds >= 0)) {
-    why = fmt::format("control entry '{}': window '{}' is not seconds >= 0 or inf (batch)", body, window);
-    return std::nullopt;
-  }
+  if (!(seconds >= 0))
+    return damaged(fmt::format("control entry '{}': window '{}' is not seconds >= 0 or inf (batch)", body, window));
   order.window = Window::ofSeconds(seconds);
   return order;
 }
 
-std::optional<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
-                                                const std::string& row_name, std::string& why) {
+OrRefusal<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
+                                            const std::string& row_name) {
   if (kind == kPublished) return JournalEntry{PublishedMark{}};
   if (kind == kControl) {
-    if (auto order = controlFromJournal(body, why)) return JournalEntry{*order};
-    return std::nullopt;
+    const OrRefusal<ControlOrder> order = controlFromJournal(body);
+    if (!order) return order.refusal();
+    return JournalEntry{*order};
   }
-  if (kind != kImu && kind != kPseudoranges && kind != kFix) {
-    why = fmt::format("unknown kind {}", kind);
-    return std::nullopt;
-  }
+  if (kind != kImu && kind != kPseudoranges && kind != kFix)
+    return Refusal{RefusalCode::UnknownCode, fmt::format("unknown kind {}", kind)};
   std::istringstream in(fmt::format("{} {}\n{}", kLogMagic, kLogVersion, body));
   const Log log = readLog(in, row_name);
   const LogIssue* error = nullptr;  // warnings (e.g. too few satellites for a fix) were the live sample's too
   for (const LogIssue& issue : log.issues)
     if (!error && issue.severity == IssueSeverity::Error) error = &issue;
-  if (error || log.records.size() != 1) {
-    why = error ? describe(*error) : fmt::format("{} records where one was expected", log.records.size());
-    return std::nullopt;
-  }
+  if (error || log.records.size() != 1)
+    return damaged(error ? describe(*error) : fmt::format("{} records where one was expected", log.records.size()));
   const LogRecord& r = log.records.front();
   if (kind == kImu && std::holds_alternative<ImuSample>(r)) return JournalEntry{SequencedImu{seq, std::get<ImuSample>(r)}};
   if (kind == kPseudoranges && std::holds_alternative<PseudorangeEpoch>(r))
     return JournalEntry{GnssEpoch{seq, std::get<PseudorangeEpoch>(r)}};
   if (kind == kFix && std::holds_alternative<PositionFix>(r)) return JournalEntry{GnssEpoch{seq, std::get<PositionFix>(r)}};
-  why = fmt::format("kind {} does not match its content", kind);
-  return std::nullopt;
+  return damaged(fmt::format("kind {} does not match its content", kind));
 }
 
 struct Journal::Statements {
@@ -264,11 +253,11 @@ JournalContents Journal::read(const std::string& vehicle) {
       refuse("its checksum does not match its content (damaged): not read");
       continue;
     }
-    std::string why;
-    if (auto entry = journalEntryFromRow(kind, seq, body, fmt::format("journal row {}", id), why))
+    OrRefusal<JournalEntry> entry = journalEntryFromRow(kind, seq, body, fmt::format("journal row {}", id));
+    if (entry)
       out.entries.push_back(std::move(*entry));
     else
-      refuse(why);
+      refuse(entry.reason());
   }
   return out;
 }

@@ -32,6 +32,7 @@
 
 #include "server/control_order.h"
 #include "server/time_aligner.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -80,9 +81,9 @@ class Journal {
 // The canonical log text of a journaled sample and back (exposed for the tests and the fuzz target).
 std::string journalBody(const AlignedSample& sample);
 std::string journalBody(const ControlOrder& order);
-std::optional<ControlOrder> controlFromJournal(const std::string& body, std::string& why);
-// One row's entry from its kind, seq and payload; nullopt with `why` when they do not make one.
-std::optional<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
-                                                const std::string& row_name, std::string& why);
+OrRefusal<ControlOrder> controlFromJournal(const std::string& body);
+// One row's entry from its kind, seq and payload, or the refusal saying why they do not make one.
+OrRefusal<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
+                                            const std::string& row_name);
 
 }  // namespace canyon

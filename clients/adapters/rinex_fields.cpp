@@ -16,11 +16,8 @@ std::string_view rinexField(std::string_view line, std::size_t start, std::size_
   return f;
 }
 
-std::optional<double> parseRinexNumber(std::string_view field, std::string* why) {
-  if (field.empty()) {
-    if (why) *why = "the field is blank";
-    return std::nullopt;
-  }
+OrRefusal<double> parseRinexNumber(std::string_view field) {
+  if (field.empty()) return Refusal{RefusalCode::InvalidValue, "the field is blank"};
   std::string text(field);
   for (char& c : text) {
     if (c == 'D' || c == 'd') c = 'E';
@@ -28,49 +25,39 @@ std::optional<double> parseRinexNumber(std::string_view field, std::string* why)
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
-    if (why) *why = fmt::format("'{}' is not a finite number", field);
-    return std::nullopt;
-  }
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+    return Refusal{RefusalCode::InvalidValue, fmt::format("'{}' is not a finite number", field)};
   return v;
 }
 
-std::optional<int> parseRinexInt(std::string_view field, std::string* why) {
-  if (field.empty()) {
-    if (why) *why = "the field is blank";
-    return std::nullopt;
-  }
+OrRefusal<int> parseRinexInt(std::string_view field) {
+  if (field.empty()) return Refusal{RefusalCode::InvalidValue, "the field is blank"};
   std::string text(field);
   errno = 0;
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
-  if (end != text.c_str() + text.size() || errno == ERANGE || v < -1000000000L || v > 1000000000L) {
-    if (why) *why = fmt::format("'{}' is not a whole number", field);
-    return std::nullopt;
-  }
+  if (end != text.c_str() + text.size() || errno == ERANGE || v < -1000000000L || v > 1000000000L)
+    return Refusal{RefusalCode::InvalidValue, fmt::format("'{}' is not a whole number", field)};
   return static_cast<int>(v);
 }
 
-std::optional<CalendarTime> parseRinexCalendar(std::string_view line, std::size_t at, std::size_t second_width,
-                                               std::string* why) {
+OrRefusal<CalendarTime> parseRinexCalendar(std::string_view line, std::size_t at, std::size_t second_width) {
+  const OrRefusal<int> year = parseRinexInt(rinexField(line, at, 4));
+  const OrRefusal<int> month = parseRinexInt(rinexField(line, at + 5, 2));
+  const OrRefusal<int> day = parseRinexInt(rinexField(line, at + 8, 2));
+  const OrRefusal<int> hour = parseRinexInt(rinexField(line, at + 11, 2));
+  const OrRefusal<int> minute = parseRinexInt(rinexField(line, at + 14, 2));
+  const OrRefusal<double> second = parseRinexNumber(rinexField(line, at + 17, second_width));
+  // The reason is the last bad field's.
   std::string reason;
-  const auto year = parseRinexInt(rinexField(line, at, 4), &reason);
-  const auto month = parseRinexInt(rinexField(line, at + 5, 2), &reason);
-  const auto day = parseRinexInt(rinexField(line, at + 8, 2), &reason);
-  const auto hour = parseRinexInt(rinexField(line, at + 11, 2), &reason);
-  const auto minute = parseRinexInt(rinexField(line, at + 14, 2), &reason);
-  const auto second = parseRinexNumber(rinexField(line, at + 17, second_width), &reason);
-  if (!year || !month || !day || !hour || !minute || !second) {
-    if (why) *why = "bad date or time: " + reason;
-    return std::nullopt;
-  }
+  for (const std::string& r : {year.reason(), month.reason(), day.reason(), hour.reason(), minute.reason(), second.reason()})
+    if (!r.empty()) reason = r;
+  if (!reason.empty()) return Refusal{RefusalCode::InvalidValue, "bad date or time: " + reason};
   CalendarTime c{*year, *month, *day, *hour, *minute, *second};
-  if (!gpsTimeFromGpstCalendar(c)) {
-    if (why)
-      *why = fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{} is not a date and time after 1980-01-06", *year, *month,
-                         *day, *hour, *minute, *second);
-    return std::nullopt;
-  }
+  if (!gpsTimeFromGpstCalendar(c))
+    return Refusal{RefusalCode::InvalidValue,
+                   fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{} is not a date and time after 1980-01-06", *year,
+                               *month, *day, *hour, *minute, *second)};
   return c;
 }
 

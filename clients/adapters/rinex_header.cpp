@@ -8,33 +8,22 @@ namespace canyon {
 
 std::string_view rinexHeaderLabel(std::string_view line) { return rinexField(line, 60, 20); }
 
-std::optional<RinexVersionLine> parseRinexVersionLine(std::string_view line, char expected_type, std::string* why) {
-  if (rinexHeaderLabel(line) != "RINEX VERSION / TYPE") {
-    if (why) *why = "the file does not start with a RINEX VERSION / TYPE line: not a RINEX file, or cut at its start";
-    return std::nullopt;
-  }
-  std::string reason;
-  const auto version = parseRinexNumber(rinexField(line, 0, 9), &reason);
-  if (!version) {
-    if (why) *why = "RINEX version: " + reason;
-    return std::nullopt;
-  }
+OrRefusal<RinexVersionLine> parseRinexVersionLine(std::string_view line, char expected_type) {
+  auto refuse = [](std::string reason) { return Refusal{RefusalCode::InvalidValue, std::move(reason)}; };
+  if (rinexHeaderLabel(line) != "RINEX VERSION / TYPE")
+    return refuse("the file does not start with a RINEX VERSION / TYPE line: not a RINEX file, or cut at its start");
+  const OrRefusal<double> version = parseRinexNumber(rinexField(line, 0, 9));
+  if (!version) return refuse("RINEX version: " + version.reason());
   // 3.05 written as 3.05 may read back as 3.0499999: compare with a margin.
-  if (*version < kRinexMinVersion - 1e-6 || *version > kRinexMaxVersion + 1e-6) {
-    if (why) *why = fmt::format("RINEX version {} is not supported: canyon reads 3.00 to 3.05", *version);
-    return std::nullopt;
-  }
+  if (*version < kRinexMinVersion - 1e-6 || *version > kRinexMaxVersion + 1e-6)
+    return refuse(fmt::format("RINEX version {} is not supported: canyon reads 3.00 to 3.05", *version));
   RinexVersionLine v;
   v.version = *version;
   v.file_type = line.size() > 20 ? line[20] : ' ';
   v.system = line.size() > 40 ? line[40] : ' ';
-  if (v.file_type != expected_type) {
-    if (why) {
-      *why = fmt::format("file type '{}' where '{}' ({}) was expected", v.file_type, expected_type,
-                         expected_type == 'O' ? "observation" : "navigation");
-    }
-    return std::nullopt;
-  }
+  if (v.file_type != expected_type)
+    return refuse(fmt::format("file type '{}' where '{}' ({}) was expected", v.file_type, expected_type,
+                              expected_type == 'O' ? "observation" : "navigation"));
   return v;
 }
 
@@ -58,12 +47,12 @@ std::optional<RinexVersionLine> readRinexHeader(
     }
     const std::string_view line = lines.line();
     if (!version) {
-      std::string why;
-      version = parseRinexVersionLine(line, expected_type, &why);
-      if (!version) {
-        error(why + "; the file is not read");
+      const OrRefusal<RinexVersionLine> first = parseRinexVersionLine(line, expected_type);
+      if (!first) {
+        error(first.reason() + "; the file is not read");
         return std::nullopt;
       }
+      version = *first;
       continue;
     }
     const std::string_view label = rinexHeaderLabel(line);

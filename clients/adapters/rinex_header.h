@@ -11,6 +11,7 @@
 
 #include "solver/log/line_source.h"
 #include "solver/log/log_issue.h"
+#include "solver/or_refusal.h"
 
 namespace canyon {
 
@@ -27,8 +28,8 @@ struct RinexVersionLine {
 };
 
 // Parses and checks the first header line: the label, a version within [3.00, 3.05] and the
-// expected file type; nullopt with *why otherwise.
-std::optional<RinexVersionLine> parseRinexVersionLine(std::string_view line, char expected_type, std::string* why);
+// expected file type; refused otherwise.
+OrRefusal<RinexVersionLine> parseRinexVersionLine(std::string_view line, char expected_type);
 
 // Reads a header from `lines`: checks its first line, hands each later line and its label to
 // `on_line`, and stops after END OF HEADER. nullopt when the header is bad (empty file, bad first

@@ -29,20 +29,19 @@ struct RecordLines {
 class RecordFields {
  public:
   explicit RecordFields(const RecordLines& r) : r_(r) {}
-  std::optional<double> get(int line, int slot, const char* name, std::string* why) const {
-    if (line >= static_cast<int>(r_.lines.size())) {
-      if (why) *why = fmt::format("{}: the record ends after {} lines (cut short?)", name, r_.lines.size());
-      return std::nullopt;
-    }
-    std::string reason;
-    const auto v = parseRinexNumber(rinexField(r_.lines[line], 4 + 19 * slot, 19), &reason);
-    if (!v && why) *why = fmt::format("{} (line {} of the record): {}", name, line + 1, reason);
+  OrRefusal<double> get(int line, int slot, const char* name) const {
+    if (line >= static_cast<int>(r_.lines.size()))
+      return Refusal{RefusalCode::InvalidValue,
+                     fmt::format("{}: the record ends after {} lines (cut short?)", name, r_.lines.size())};
+    const OrRefusal<double> v = parseRinexNumber(rinexField(r_.lines[line], 4 + 19 * slot, 19));
+    if (!v) return Refusal{RefusalCode::InvalidValue, fmt::format("{} (line {} of the record): {}", name, line + 1, v.reason())};
     return v;
   }
   // Spare or optional fields: the value, or `fallback` when blank or absent.
   double optional(int line, int slot, double fallback) const {
     if (line >= static_cast<int>(r_.lines.size())) return fallback;
-    return parseRinexNumber(rinexField(r_.lines[line], 4 + 19 * slot, 19), nullptr).value_or(fallback);
+    const OrRefusal<double> v = parseRinexNumber(rinexField(r_.lines[line], 4 + 19 * slot, 19));
+    return v ? *v : fallback;
   }
 
  private:
@@ -51,14 +50,11 @@ class RecordFields {
 
 // Issue of data, health and flag fields are whole numbers in a double field: a value outside
 // [-1, 1e6] (far beyond every system's range) cannot be one and would not fit an int.
-bool wholeNumbersFit(std::initializer_list<std::pair<double, const char*>> fields, std::string* why) {
-  for (const auto& [v, name] : fields) {
-    if (!(v >= -1 && v <= 1e6)) {
-      *why = fmt::format("{} {} is not a plausible whole number", name, v);
-      return false;
-    }
-  }
-  return true;
+std::optional<Refusal> notWholeNumbers(std::initializer_list<std::pair<double, const char*>> fields) {
+  for (const auto& [v, name] : fields)
+    if (!(v >= -1 && v <= 1e6))
+      return Refusal{RefusalCode::InvalidValue, fmt::format("{} {} is not a plausible whole number", name, v)};
+  return std::nullopt;
 }
 
 class NavigationReader {
@@ -106,11 +102,10 @@ class NavigationReader {
     if (kind != "GPSA" && kind != "GPSB" && kind != "BDSA" && kind != "BDSB") return;  // GAL: NeQuick, not used
     std::array<double, 4> v{};
     for (int i = 0; i < 4; ++i) {
-      std::string why;
-      const auto x = parseRinexNumber(rinexField(line, 5 + 12 * i, 12), &why);
+      const OrRefusal<double> x = parseRinexNumber(rinexField(line, 5 + 12 * i, 12));
       if (!x) {
         error(lines_.lineNumber(),
-              fmt::format("IONOSPHERIC CORR {} coefficient {}: {}; the line is not used", kind, i, why));
+              fmt::format("IONOSPHERIC CORR {} coefficient {}: {}; the line is not used", kind, i, x.reason()));
         return;
       }
       v[i] = *x;
@@ -128,8 +123,7 @@ class NavigationReader {
   void handleRecord(const RecordLines& r) {
     const std::string_view first = r.lines.front();
     const auto system = systemFromLetter(first[0]);
-    std::string why;
-    const auto prn = parseRinexInt(rinexField(first, 1, 2), &why);
+    const OrRefusal<int> prn = parseRinexInt(rinexField(first, 1, 2));
     if (!prn || *prn < 1 || *prn > 63) {
       error(r.first_line, fmt::format("satellite '{}' is not a system letter and a number 1..63: record dropped",
                                       rinexField(first, 0, 3)));
@@ -140,22 +134,22 @@ class NavigationReader {
                             : fmt::format("{} navigation records: constellation not estimated", first[0])];
       return;
     }
-    if (auto e = ephemeris(r, *system, *prn, &why)) {
-      out_.ephemerides.push_back(*e);
-    } else if (!why.empty()) {
-      error(r.first_line, fmt::format("{}{:02d}: {}: record dropped", first[0], *prn, why));
+    const OrRefusal<std::optional<BroadcastEphemeris>> e = ephemeris(r, *system, *prn);
+    if (!e) {
+      error(r.first_line, fmt::format("{}{:02d}: {}: record dropped", first[0], *prn, e.reason()));
+    } else if (*e) {
+      out_.ephemerides.push_back(**e);
     }
   }
 
-  // The ephemeris of a Keplerian record; nullopt with *why (empty when the record is passed over).
-  std::optional<BroadcastEphemeris> ephemeris(const RecordLines& r, GnssSystem system, int prn, std::string* why) {
+  // The ephemeris of a Keplerian record, nullopt when the record is passed over, or the refusal.
+  OrRefusal<std::optional<BroadcastEphemeris>> ephemeris(const RecordLines& r, GnssSystem system, int prn) {
+    auto refuse = [](std::string reason) { return Refusal{RefusalCode::InvalidValue, std::move(reason)}; };
     const RecordFields f(r);
-    if (static_cast<int>(r.lines.size()) < kKeplerOrbitLines + 1) {
-      *why = fmt::format("{} lines where 8 were expected (file cut short?)", r.lines.size());
-      return std::nullopt;
-    }
-    const auto toc_calendar = parseRinexCalendar(r.lines.front(), 4, 2, why);
-    if (!toc_calendar) return std::nullopt;
+    if (static_cast<int>(r.lines.size()) < kKeplerOrbitLines + 1)
+      return refuse(fmt::format("{} lines where 8 were expected (file cut short?)", r.lines.size()));
+    const OrRefusal<CalendarTime> toc_calendar = parseRinexCalendar(r.lines.front(), 4, 2);
+    if (!toc_calendar) return toc_calendar.refusal();
     BroadcastEphemeris e;
     e.system = system;
     e.prn = prn;
@@ -190,52 +184,47 @@ class NavigationReader {
         {&e.group_delay_1, 6, 2, "group delay"},
     };
     for (const Field& field : required) {
-      const auto v = f.get(field.line, field.slot, field.name, why);
-      if (!v) return std::nullopt;
+      const OrRefusal<double> v = f.get(field.line, field.slot, field.name);
+      if (!v) return v.refusal();
       *field.target = *v;
     }
     // Far wider than any broadcast range (sqrt(A) of a GEO is 6493 m^0.5, |af0| below 2 ms): beyond,
     // the clock and the transmission time it corrects would overflow.
-    if (!(e.sqrt_a > 0 && e.sqrt_a < 1e5) || !(e.e >= 0 && e.e < 1) || toe_sow < 0 || toe_sow >= 604800) {
-      *why = fmt::format("orbit out of range (sqrt(A) {}, e {}, toe {} s of week)", e.sqrt_a, e.e, toe_sow);
-      return std::nullopt;
-    }
-    if (!(std::abs(e.af0) <= 1 && std::abs(e.af1) <= 1e-3 && std::abs(e.af2) <= 1e-3)) {
-      *why = fmt::format("clock out of range (af0 {} s, af1 {}, af2 {})", e.af0, e.af1, e.af2);
-      return std::nullopt;
-    }
-    if (!wholeNumbersFit({{iode, "issue of data"}, {health, "health"}}, why)) return std::nullopt;
+    if (!(e.sqrt_a > 0 && e.sqrt_a < 1e5) || !(e.e >= 0 && e.e < 1) || toe_sow < 0 || toe_sow >= 604800)
+      return refuse(fmt::format("orbit out of range (sqrt(A) {}, e {}, toe {} s of week)", e.sqrt_a, e.e, toe_sow));
+    if (!(std::abs(e.af0) <= 1 && std::abs(e.af1) <= 1e-3 && std::abs(e.af2) <= 1e-3))
+      return refuse(fmt::format("clock out of range (af0 {} s, af1 {}, af2 {})", e.af0, e.af1, e.af2));
+    if (auto bad = notWholeNumbers({{iode, "issue of data"}, {health, "health"}})) return *bad;
     e.toe_sow = toe_sow;
     e.iode = static_cast<int>(iode);
     e.health = static_cast<int>(health);
     GpsNanos toc = *gpsTimeFromGpstCalendar(*toc_calendar);
     switch (system) {
       case GnssSystem::GPS: {
-        const auto v = f.get(6, 3, "IODC", why);
-        if (!v) return std::nullopt;
+        const OrRefusal<double> v = f.get(6, 3, "IODC");
+        if (!v) return v.refusal();
         iodc = *v;
         break;
       }
       case GnssSystem::Galileo: {
         // Slot 2 is BGD(E5a,E1), slot 3 BGD(E5b,E1): canyon's group_delay_1 is the E1/E5b one.
-        const auto e5b = f.get(6, 3, "BGD E5b/E1", why);
-        if (!e5b) return std::nullopt;
+        const OrRefusal<double> e5b = f.get(6, 3, "BGD E5b/E1");
+        if (!e5b) return e5b.refusal();
         e.group_delay_2 = e.group_delay_1;
         e.group_delay_1 = *e5b;
         data_sources = f.optional(5, 1, 0);
-        if (!wholeNumbersFit({{data_sources, "data sources"}}, why)) return std::nullopt;
+        if (auto bad = notWholeNumbers({{data_sources, "data sources"}})) return *bad;
         const int sources = static_cast<int>(data_sources);
         if ((sources & 0x5) == 0 && (sources & 0x2) != 0) {
-          why->clear();
           ++out_.skipped["Galileo F/NAV records: not used (their clock is for E5a; I/NAV's serves E1)"];
-          return std::nullopt;
+          return std::optional<BroadcastEphemeris>();
         }
         e.health &= 0x7;  // E1-B data validity and signal health (the signal canyon uses)
         break;
       }
       case GnssSystem::BeiDou: {
-        const auto tgd2 = f.get(6, 3, "TGD2", why);
-        if (!tgd2) return std::nullopt;
+        const OrRefusal<double> tgd2 = f.get(6, 3, "TGD2");
+        if (!tgd2) return tgd2.refusal();
         e.group_delay_2 = *tgd2;
         iodc = f.optional(7, 1, -1);
         toc -= kBeidouMinusGpsNanos;  // the epoch is in BDT
@@ -243,12 +232,12 @@ class NavigationReader {
       }
       case GnssSystem::GLONASS: break;
     }
-    if (!wholeNumbersFit({{iodc, "IODC / AODC"}}, why)) return std::nullopt;
+    if (auto bad = notWholeNumbers({{iodc, "IODC / AODC"}})) return *bad;
     e.iodc = static_cast<int>(iodc);
     e.toc = toc;
     e.toe =
         system == GnssSystem::BeiDou ? nearestGpsTimeWithBeidouSow(toc, toe_sow) : nearestGpsTimeWithTow(toc, toe_sow);
-    return e;
+    return std::optional<BroadcastEphemeris>(e);
   }
 
   void error(int line, std::string reason) {

@@ -56,8 +56,7 @@ bool RinexObservationReader::readHeader() {
 void RinexObservationReader::readTypes(std::string_view line) {
   const int number = lines_.lineNumber();
   if (line[0] != ' ') {
-    std::string why;
-    const auto n = parseRinexInt(rinexField(line, 3, 3), &why);
+    const OrRefusal<int> n = parseRinexInt(rinexField(line, 3, 3));
     if (!systemFromLetter(line[0]) && std::string_view("SJI").find(line[0]) == std::string_view::npos) {
       error(number, fmt::format("SYS / # / OBS TYPES: '{}' is not a system letter; the line is not used", line[0]));
       types_system_ = 0;
@@ -65,7 +64,7 @@ void RinexObservationReader::readTypes(std::string_view line) {
     }
     if (!n || *n < 1 || *n > 999) {
       error(number, fmt::format("SYS / # / OBS TYPES {}: number of types: {}; the system's observations are not read",
-                                line[0], n ? "not in 1..999" : why));
+                                line[0], n ? "not in 1..999" : n.reason()));
       types_system_ = 0;
       return;
     }
@@ -134,12 +133,11 @@ std::optional<RinexEpoch> RinexObservationReader::next() {
 
 std::optional<RinexEpoch> RinexObservationReader::readEpoch(std::string_view line) {
   const int number = lines_.lineNumber();
-  std::string why;
-  const auto flag = parseRinexInt(rinexField(line, 31, 1), &why);
-  const auto count = flag ? parseRinexInt(rinexField(line, 32, 3), &why) : std::nullopt;
-  if (!flag || !count || *count < 0) {
+  const OrRefusal<int> flag = parseRinexInt(rinexField(line, 31, 1));
+  const OrRefusal<int> count = flag ? parseRinexInt(rinexField(line, 32, 3)) : flag;
+  if (!count || *count < 0) {
     error(number, fmt::format("epoch record: flag or number of satellites: {}: the epoch is dropped",
-                              why.empty() ? "negative" : why));
+                              count ? "negative" : count.reason()));
     return std::nullopt;
   }
   if (*flag >= 2 && *flag <= 5) {  // events: header records follow
@@ -150,8 +148,9 @@ std::optional<RinexEpoch> RinexObservationReader::readEpoch(std::string_view lin
     skipLines(*count, "cycle slip records (epoch flag 6)");
     return std::nullopt;
   }
-  const auto calendar = parseRinexCalendar(line, 2, 10, &why);
+  const OrRefusal<CalendarTime> calendar = parseRinexCalendar(line, 2, 10);
   std::optional<GpsNanos> time = calendar ? gpsTimeFromGpstCalendar(*calendar) : std::nullopt;
+  std::string why = calendar.reason();
   if (*flag > 6) why = fmt::format("epoch flag {} is not 0..6", *flag);
   RinexEpoch epoch;
   epoch.line = number;
@@ -201,8 +200,7 @@ std::optional<RinexEpoch> RinexObservationReader::readEpoch(std::string_view lin
 void RinexObservationReader::readSatellite(std::string_view line, RinexEpoch& epoch) {
   const int number = lines_.lineNumber();
   const std::string_view id = line.substr(0, std::min<std::size_t>(3, line.size()));
-  std::string why;
-  const auto prn = parseRinexInt(rinexField(line, 1, 2), &why);
+  const OrRefusal<int> prn = parseRinexInt(rinexField(line, 1, 2));
   const auto types = line.empty() ? header_.types.end() : header_.types.find(line[0]);
   if (!prn || *prn < 1 || *prn > 99) {
     error(number, fmt::format("satellite '{}' is not a system letter and a number: satellite dropped", id));
@@ -224,9 +222,9 @@ void RinexObservationReader::readSatellite(std::string_view line, RinexEpoch& ep
   for (std::size_t i = 0; i < types->second.size(); ++i) {
     const std::string_view field = rinexField(line, 3 + kFieldWidth * i, 14);
     if (field.empty()) continue;
-    const auto v = parseRinexNumber(field, &why);
+    const OrRefusal<double> v = parseRinexNumber(field);
     if (!v) {
-      error(number, fmt::format("satellite {} {}: {}: value dropped", id, types->second[i], why));
+      error(number, fmt::format("satellite {} {}: {}: value dropped", id, types->second[i], v.reason()));
       continue;
     }
     sat.values[types->second[i]] = *v;

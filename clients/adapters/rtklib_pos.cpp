@@ -51,17 +51,20 @@ struct Layout {
   int fields = 0;  // expected fields per data line
 };
 
-// Builds the layout from the header's column names; nullopt with *why on an unsupported one.
-std::optional<Layout> layoutOf(const std::vector<std::string>& names, std::string& why) {
+// A header or time this reader cannot use.
+Refusal invalid(std::string reason) { return Refusal{RefusalCode::InvalidValue, std::move(reason)}; }
+
+// Builds the layout from the header's column names; refused for an unsupported one.
+OrRefusal<Layout> layoutOf(const std::vector<std::string>& names) {
   // names[0] is the time system; data line field i + 1 holds column names[i] for i >= 1.
   Layout l;
   if (names[0] == "UTC") l.utc = true;
-  else if (names[0] == "JST") { why = "JST time is not supported (write the solution in GPST or UTC)"; return std::nullopt; }
-  else if (names[0] != "GPST") { why = fmt::format("time system '{}' is not GPST or UTC", names[0]); return std::nullopt; }
+  else if (names[0] == "JST") return invalid("JST time is not supported (write the solution in GPST or UTC)");
+  else if (names[0] != "GPST") return invalid(fmt::format("time system '{}' is not GPST or UTC", names[0]));
   std::map<std::string, int> at;
   for (std::size_t i = 1; i < names.size(); ++i) at[names[i]] = static_cast<int>(i) + 1;
   auto find = [&](const char* name) { const auto it = at.find(name); return it == at.end() ? -1 : it->second; };
-  if (find("latitude(d'\")") >= 0) { why = "latitude in degrees-minutes-seconds is not supported (write decimal degrees)"; return std::nullopt; }
+  if (find("latitude(d'\")") >= 0) return invalid("latitude in degrees-minutes-seconds is not supported (write decimal degrees)");
   if (find("latitude(deg)") >= 0) {
     l.position = PositionKind::Geodetic;
     l.p[0] = find("latitude(deg)"); l.p[1] = find("longitude(deg)"); l.p[2] = find("height(m)");
@@ -69,12 +72,10 @@ std::optional<Layout> layoutOf(const std::vector<std::string>& names, std::strin
     l.position = PositionKind::Ecef;
     l.p[0] = find("x-ecef(m)"); l.p[1] = find("y-ecef(m)"); l.p[2] = find("z-ecef(m)");
   }
-  if (l.p[0] < 0 || l.p[1] < 0 || l.p[2] < 0) {
-    why = "the header has no position columns (latitude(deg) longitude(deg) height(m), or x/y/z-ecef(m))";
-    return std::nullopt;
-  }
+  if (l.p[0] < 0 || l.p[1] < 0 || l.p[2] < 0)
+    return invalid("the header has no position columns (latitude(deg) longitude(deg) height(m), or x/y/z-ecef(m))");
   l.quality = find("Q");
-  if (l.quality < 0) { why = "the header has no Q (solution quality) column"; return std::nullopt; }
+  if (l.quality < 0) return invalid("the header has no Q (solution quality) column");
   if (find("vn(m/s)") >= 0 && find("ve(m/s)") >= 0 && find("vu(m/s)") >= 0) {
     l.velocity = VelocityKind::Enu;
     l.v[0] = find("ve(m/s)"); l.v[1] = find("vn(m/s)"); l.v[2] = find("vu(m/s)");
@@ -87,7 +88,7 @@ std::optional<Layout> layoutOf(const std::vector<std::string>& names, std::strin
 }
 
 // "2025/08/28" "17:30:39.749" or "2381" "408639.749".
-std::optional<GpsNanos> parseTime(const std::string& a, const std::string& b, bool utc, std::string& why) {
+OrRefusal<GpsNanos> parseTime(const std::string& a, const std::string& b, bool utc) {
   if (a.find('/') != std::string::npos) {
     CalendarTime c;
     const auto d1 = a.find('/'), d2 = a.find('/', d1 + 1);
@@ -98,24 +99,18 @@ std::optional<GpsNanos> parseTime(const std::string& a, const std::string& b, bo
         !parseInt(std::string_view(a).substr(d2 + 1), c.day) ||
         !parseInt(std::string_view(b).substr(0, c1), c.hour) ||
         !parseInt(std::string_view(b).substr(c1 + 1, c2 - c1 - 1), c.minute) ||
-        !parseNumber(b.substr(c2 + 1), c.second)) {
-      why = fmt::format("time '{} {}' is not yyyy/mm/dd hh:mm:ss.sss", a, b);
-      return std::nullopt;
-    }
+        !parseNumber(b.substr(c2 + 1), c.second))
+      return invalid(fmt::format("time '{} {}' is not yyyy/mm/dd hh:mm:ss.sss", a, b));
     const auto t = utc ? gpsTimeFromUtcCalendar(c) : gpsTimeFromGpstCalendar(c);
-    if (!t) why = fmt::format("time '{} {}' is not a valid date after the GPS epoch", a, b);
-    return t;
+    if (!t) return invalid(fmt::format("time '{} {}' is not a valid date after the GPS epoch", a, b));
+    return *t;
   }
   int week = 0;
   double tow = 0;
-  if (!parseInt(a, week) || !parseNumber(b, tow) || week < 0 || tow < 0 || tow >= 604800) {
-    why = fmt::format("time '{} {}' is neither yyyy/mm/dd hh:mm:ss.sss nor GPS week and time of week", a, b);
-    return std::nullopt;
-  }
-  if (utc) {
-    why = "week/time-of-week times in UTC are not supported";
-    return std::nullopt;
-  }
+  if (!parseInt(a, week) || !parseNumber(b, tow) || week < 0 || tow < 0 || tow >= 604800)
+    return invalid(fmt::format("time '{} {}' is neither yyyy/mm/dd hh:mm:ss.sss nor GPS week and time of week", a, b));
+  if (utc)
+    return invalid("week/time-of-week times in UTC are not supported");
   return gpsTimeFromWeekTow(week, tow);
 }
 
@@ -145,9 +140,9 @@ OrRefusal<RtklibPosData> readRtklibPos(const std::string& path, const RtklibPosO
     if (line[0] == '%') {
       const auto names = splitWhitespace(line.substr(1));
       if (!names.empty() && (names[0] == "GPST" || names[0] == "UTC" || names[0] == "JST")) {
-        std::string reason;
-        layout = layoutOf(names, reason);
-        if (!layout) return fail(fmt::format("{}:{}: {}", path, number, reason));
+        const OrRefusal<Layout> read = layoutOf(names);
+        if (!read) return fail(fmt::format("{}:{}: {}", path, number, read.reason()));
+        layout = *read;
         s.time_system = names[0];
         s.has_velocity = layout->velocity != VelocityKind::None;
       }
@@ -160,9 +155,8 @@ OrRefusal<RtklibPosData> readRtklibPos(const std::string& path, const RtklibPosO
       report(number, fmt::format("{} fields, the header announces {}", f.size(), layout->fields));
       continue;
     }
-    std::string reason;
-    const auto t = parseTime(f[0], f[1], layout->utc, reason);
-    if (!t) { report(number, reason); continue; }
+    const OrRefusal<GpsNanos> t = parseTime(f[0], f[1], layout->utc);
+    if (!t) { report(number, t.reason()); continue; }
     double p[3], v[3] = {0, 0, 0}, q = 0;
     bool ok = true;
     for (int k = 0; k < 3 && ok; ++k) {

@@ -50,10 +50,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::int64_t kind = data[0] % 6;
   const std::string body(reinterpret_cast<const char*>(data + 1), size - 1);
-  std::string why;
-  const auto entry = canyon::journalEntryFromRow(kind, 7, body, "fuzz", why);
+  const auto entry = canyon::journalEntryFromRow(kind, 7, body, "fuzz");
   if (!entry) {
-    if (why.empty()) std::abort();  // a refusal always says why
+    if (entry.reason().empty()) std::abort();  // a refusal always says why
     return 0;
   }
   std::string again;
@@ -66,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     return 0;
   }
-  const auto reread = canyon::journalEntryFromRow(kind, 7, again, "fuzz", why);
+  const auto reread = canyon::journalEntryFromRow(kind, 7, again, "fuzz");
   if (!reread || !sameBits(*entry, *reread)) std::abort();
   return 0;
 }

@@ -194,20 +194,17 @@ TEST_F(JournalTest, ExpiredSamplesLeaveInBoundedBatchesAndControlOrdersStay) {
 }
 
 TEST_F(JournalTest, BadControlEntriesAreRefusedWithTheReason) {
-  std::string why;
-  EXPECT_FALSE(controlFromJournal("set-window fgo-tc", why));
-  EXPECT_NE(why.find("COMMAND ESTIMATOR WINDOW"), std::string::npos) << why;
-  EXPECT_FALSE(controlFromJournal("explode all 1", why));
-  EXPECT_NE(why.find("unknown command 'explode'"), std::string::npos) << why;
-  EXPECT_FALSE(controlFromJournal("enable gtsam 1", why));
-  EXPECT_NE(why.find("unknown estimator 'gtsam'"), std::string::npos) << why;
-  EXPECT_FALSE(controlFromJournal("set-window all 1x", why));
-  EXPECT_NE(why.find("not a number"), std::string::npos) << why;
-  EXPECT_FALSE(controlFromJournal("set-window all -2", why));
-  EXPECT_NE(why.find("not seconds >= 0"), std::string::npos) << why;
-  const auto enable = controlFromJournal("enable all 0", why);
-  ASSERT_TRUE(enable.has_value()) << why;
-  EXPECT_FALSE(enable->window.has_value()) << "only set-window carries a window";
+  const auto refusedFor = [](const std::string& body) {
+    const OrRefusal<ControlOrder> order = controlFromJournal(body);
+    EXPECT_FALSE(order.ok()) << body;
+    return order.reason();
+  };
+  EXPECT_NE(refusedFor("set-window fgo-tc").find("COMMAND ESTIMATOR WINDOW"), std::string::npos);
+  EXPECT_NE(refusedFor("explode all 1").find("unknown command 'explode'"), std::string::npos);
+  EXPECT_NE(refusedFor("enable gtsam 1").find("unknown estimator 'gtsam'"), std::string::npos);
+  EXPECT_NE(refusedFor("set-window all 1x").find("not a number"), std::string::npos);
+  EXPECT_NE(refusedFor("set-window all -2").find("not seconds >= 0"), std::string::npos);
+  EXPECT_FALSE(controlFromJournal("enable all 0")->window.has_value()) << "only set-window carries a window";
   EXPECT_THROW(journalBody(ControlOrder{ControlCommand::GetWindow, std::nullopt, std::nullopt}), std::invalid_argument);
 }
 

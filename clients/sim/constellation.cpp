@@ -28,6 +28,8 @@ constexpr double kGpsSemiMajorAxis = 26559.7e3;
 constexpr double kBeidouMeoSemiMajorAxis = 27906.1e3;
 constexpr double kBeidouGeoLongitudesDeg[5] = {140.0, 80.0, 110.5, 160.0, 58.75};  // C01-C05
 constexpr double kBeidouIgsoNodeLongitudeDeg = 118.0;
+constexpr double kGlonassSemiMajorAxis = 25510.0e3;  // 19 100 km altitude: 17 revolutions in 8 sidereal days
+constexpr double kGlonassInclinationDeg = 64.8;
 
 double meanMotion(double a) { return std::sqrt(kGm / (a * a * a)); }
 
@@ -92,6 +94,17 @@ std::vector<SatelliteOrbit> nominalConstellation(bool gps, bool beidou_meo, bool
       }
     }
   }
+  return out;
+}
+
+std::vector<SatelliteOrbit> glonassConstellation() {
+  // Three planes 120 deg apart, eight slots 45 deg apart in each, phased 15 deg between planes
+  // (slots 1-8, 9-16, 17-24 of the GLONASS ICD), placed like the BeiDou MEO Walker pattern.
+  std::vector<SatelliteOrbit> out;
+  for (int plane = 0; plane < 3; ++plane)
+    for (int k = 0; k < 8; ++k)
+      out.push_back(orbit(GnssSystem::GLONASS, 1 + plane * 8 + k, kGlonassSemiMajorAxis, kGlonassInclinationDeg,
+                          60.0 + 120.0 * plane, 45.0 * k + 15.0 * plane));
   return out;
 }
 

@@ -6,7 +6,9 @@
 //   BeiDou MEO: Walker 24/3/1 at 55 deg, a = 27 906.1 km. BeiDou GEO: the five BDS-2 slots
 //   (58.75, 80, 110.5, 140, 160 deg E). BeiDou IGSO: three on one figure-eight ground track
 //   (55 deg, ascending node at 118 deg E), as seen from East Asia.
-// PRNs: GPS by slot (A1..F4 -> 1..24); BeiDou GEO 1-5, IGSO 6-8, MEO 11-34.
+//   GLONASS (off by default): 24 slots in three planes at 64.8 deg, a = 25 510 km, one carrier
+//     for all (1602 MHz, no FDMA channels: the simulated ranges do not need them).
+// PRNs: GPS by slot (A1..F4 -> 1..24); BeiDou GEO 1-5, IGSO 6-8, MEO 11-34; GLONASS slots 1-24.
 #include <vector>
 
 #include "solver/measurements.h"
@@ -35,8 +37,9 @@ struct SatelliteState {
 SatelliteState satelliteState(const SatelliteOrbit& orbit, double seconds);
 
 std::vector<SatelliteOrbit> nominalConstellation(bool gps, bool beidou_meo, bool beidou_geo_igso);
+std::vector<SatelliteOrbit> glonassConstellation();
 
-// Carrier frequency of the simulated signal (GPS L1 C/A, BeiDou B1I), Hz.
+// Carrier frequency of the simulated signal (GPS L1 C/A, BeiDou B1I, GLONASS L1 centre), Hz.
 double carrierFrequency(GnssSystem system);
 
 }  // namespace canyon::sim

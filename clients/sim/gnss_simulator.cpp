@@ -23,7 +23,13 @@ GnssSimulator::GnssSimulator(const ScenarioOptions& options, const CityModel& ci
   std::uniform_real_distribution<double> clock(-k.satellite_clock_max_s, k.satellite_clock_max_s);
   std::uniform_real_distribution<double> drift(-k.satellite_clock_drift_max, k.satellite_clock_drift_max);
   std::normal_distribution<double> normal;
-  for (const SatelliteOrbit& orbit : nominalConstellation(k.gps, k.beidou, k.beidou && k.beidou_geo_igso)) {
+  std::vector<SatelliteOrbit> orbits = nominalConstellation(k.gps, k.beidou, k.beidou && k.beidou_geo_igso);
+  if (k.glonass) {
+    // After the others, so that a scenario without GLONASS draws the random numbers it always did.
+    const std::vector<SatelliteOrbit> glonass = glonassConstellation();
+    orbits.insert(orbits.end(), glonass.begin(), glonass.end());
+  }
+  for (const SatelliteOrbit& orbit : orbits) {
     Channel c;
     c.orbit = orbit;
     c.clock_offset_s = clock(satellite_clock_rng);

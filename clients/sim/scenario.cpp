@@ -139,7 +139,8 @@ void validateCitySize(const ScenarioOptions& o) {
 
 void validateSky(const ScenarioOptions& o) {
   const ConstellationOptions& k = o.constellation;
-  if (!k.gps && !k.beidou) throw std::runtime_error("constellation: enable at least one of gps and beidou");
+  if (!k.gps && !k.beidou && !k.glonass)
+    throw std::runtime_error("constellation: enable at least one of gps, beidou and glonass");
   requireRange("constellation.elevation_mask_deg", k.elevation_mask_deg, 0, 60);
   requireRange("constellation.satellite_clock_max_s", k.satellite_clock_max_s, 0, 1e-2);
   requireRange("constellation.satellite_clock_drift_max", k.satellite_clock_drift_max, 0, 1e-8);

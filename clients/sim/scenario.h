@@ -51,6 +51,7 @@ struct ConstellationOptions {
   bool gps = true;                       // the 24 nominal slots of the GPS SPS performance standard
   bool beidou = true;                    // BeiDou MEO: Walker 24/3/1 at 55 deg
   bool beidou_geo_igso = true;           // plus 5 GEO and 3 IGSO satellites (visible from East Asia)
+  bool glonass = false;                  // 24 nominal slots in three planes at 64.8 deg
   double elevation_mask_deg = 10;        // satellites below are not tracked
   double satellite_clock_max_s = 1e-3;   // each satellite clock offset is uniform in +-max
   double satellite_clock_drift_max = 1e-11;  // s/s, uniform in +-max
@@ -81,7 +82,7 @@ struct SignalOptions {
   bool nlos = true;                      // false: blocked signals are never received
   double nlos_probability = 0.7;         // chance that a signal just below the skyline is received
   double nlos_depth_scale_deg = 20;      // ... falling as exp(-(skyline - elevation) / scale) deeper down
-  double nlos_mean_gps_m = 38.76;        // NLOS: |N(mean, sigma^2)|, means from the paper's text
+  double nlos_mean_gps_m = 38.76;        // NLOS: |N(mean, sigma^2)|, means from the paper's text (GPS's for GLONASS too)
   double nlos_mean_beidou_m = 32.62;
   double nlos_sigma_m = 10.0;
   double nlos_cn0_loss_min_db = 6;       // NLOS signals are weaker by a loss drawn in [min, max]

@@ -107,6 +107,7 @@ std::vector<ScenarioField> scenarioFields(ScenarioOptions& o) {
       {"constellation.gps", &k.gps},
       {"constellation.beidou", &k.beidou},
       {"constellation.beidou_geo_igso", &k.beidou_geo_igso},
+      {"constellation.glonass", &k.glonass},
       {"constellation.elevation_mask_deg", &k.elevation_mask_deg},
       {"constellation.satellite_clock_max_s", &k.satellite_clock_max_s},
       {"constellation.satellite_clock_drift_max", &k.satellite_clock_drift_max},

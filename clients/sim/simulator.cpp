@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "clients/sim/city_model.h"
 #include "clients/sim/drive.h"
@@ -224,16 +225,26 @@ SimulatedLog simulate(const ScenarioOptions& o) {
   return log;
 }
 
+namespace {
+
+std::string systemsText(const ConstellationOptions& k) {
+  std::string text;
+  for (const auto& [on, name] : {std::pair{k.gps, "GPS"}, std::pair{k.beidou, "BeiDou"}, std::pair{k.glonass, "GLONASS"}})
+    if (on) text += (text.empty() ? "" : " + ") + std::string(name);
+  return text;
+}
+
+}  // namespace
+
 void writeLog(const SimulatedLog& log, std::ostream& out) {
   const ScenarioOptions& o = log.scenario;
   LogWriter writer(out);
   writer.comment(fmt::format(
       "canyon-sim: simulated urban-canyon drive, seed {}, {} s from GPS week {} TOW {} s\n"
-      "origin {} deg N {} deg E {} m; GNSS {} Hz ({}{}); IMU {}\n"
+      "origin {} deg N {} deg E {} m; GNSS {} Hz ({}); IMU {}\n"
       "buildings {}, multipath {}, NLOS {}; TRUTH lines are the simulated ground truth",
       o.seed, o.drive.duration_s, o.start_gps_week, o.start_time_of_week_s, o.origin_latitude_deg,
-      o.origin_longitude_deg, o.origin_height_m, o.gnss_rate_hz, o.constellation.gps ? "GPS" : "",
-      o.constellation.beidou ? (o.constellation.gps ? " + BeiDou" : "BeiDou") : "",
+      o.origin_longitude_deg, o.origin_height_m, o.gnss_rate_hz, systemsText(o.constellation),
       o.imu.enabled ? fmt::format("{} Hz", o.imu.rate_hz) : std::string("off"), o.city.buildings ? "on" : "off",
       o.signal.multipath ? "on" : "off", o.signal.nlos ? "on" : "off"));
   for (const LogRecord& r : log.records) writer.write(r);

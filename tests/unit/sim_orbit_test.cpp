@@ -30,6 +30,25 @@ TEST(SimOrbit, ConstellationsHaveTheNominalSizesAndRadii) {
   EXPECT_EQ(sim::nominalConstellation(false, true, false).size(), 24u);
 }
 
+TEST(SimOrbit, GlonassHasTwentyFourSlotsInThreePlanesAt64_8Degrees) {
+  const auto glonass = sim::glonassConstellation();
+  ASSERT_EQ(glonass.size(), 24u);
+  for (const auto& o : glonass) {
+    EXPECT_EQ(o.system, GnssSystem::GLONASS);
+    EXPECT_NEAR(sim::satelliteState(o, 777.0).position.norm(), 25510e3, 1e-3);
+    EXPECT_NEAR(o.inclination / kDeg, 64.8, 1e-12);
+    // 17 revolutions in 8 sidereal days: 11 h 15 min 44 s.
+    EXPECT_NEAR(2 * M_PI / o.mean_motion, 8 * 86164.1 / 17, 10);
+    const Vec3 v = sim::satelliteState(o, 5000).velocity;
+    const Vec3 numeric = (sim::satelliteState(o, 5000.01).position - sim::satelliteState(o, 4999.99).position) / 0.02;
+    EXPECT_LT((v - numeric).norm(), 1e-4) << o.prn;
+  }
+  // Three planes: the ascending nodes take three values, 120 deg apart.
+  EXPECT_NEAR(std::remainder(glonass[8].node_longitude - glonass[0].node_longitude, 2 * M_PI) / kDeg, 120, 1e-9);
+  EXPECT_NEAR(std::remainder(glonass[16].node_longitude - glonass[8].node_longitude, 2 * M_PI) / kDeg, 120, 1e-9);
+  EXPECT_EQ(glonass[7].node_longitude, glonass[0].node_longitude);
+}
+
 TEST(SimOrbit, VelocityIsTheDerivativeOfPosition) {
   for (const auto& o : sim::nominalConstellation(true, true, true)) {
     const double t = 5000, h = 0.01;

@@ -32,4 +32,26 @@ TcProblem urbanProblem(double duration_s, double rate_hz, bool gps_only, const E
   return buildTcProblem(urbanLog(duration_s, rate_hz, gps_only).records, options);
 }
 
+SimulatedLog ubloxShapedLog(double duration_s) {
+  ScenarioOptions s = loadScenario(std::string(CANYON_SOURCE_DIR) + "/config/scenarios/urban_canyon.yaml");
+  s.drive.duration_s = duration_s;
+  s.gnss_rate_hz = 5;
+  s.city.buildings = false;
+  s.constellation.beidou = false;
+  s.constellation.beidou_geo_igso = false;
+  s.constellation.glonass = true;
+  s.imu.enabled = false;
+  return simulate(s);
+}
+
+EstimatorOptions ubloxShapedOptions() {
+  EstimatorOptions o = benchmarkOptions();
+  o.use_imu = false;
+  return o;
+}
+
+TcProblem ubloxShapedProblem(double duration_s, const EstimatorOptions& options) {
+  return buildTcProblem(ubloxShapedLog(duration_s).records, options);
+}
+
 }  // namespace canyon::bench

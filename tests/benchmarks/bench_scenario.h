@@ -18,4 +18,10 @@ TcProblem openSkyProblem(double duration_s);
 SimulatedLog urbanLog(double duration_s, double rate_hz, bool gps_only);
 TcProblem urbanProblem(double duration_s, double rate_hz, bool gps_only, const EstimatorOptions& options);
 
+// The shape of most u-blox recordings (issue 15's urban log): 5 Hz, GPS + GLONASS, no IMU, open
+// sky (about 15 satellites an epoch over Hong Kong); FGO-TC with the constant-velocity model.
+SimulatedLog ubloxShapedLog(double duration_s);
+EstimatorOptions ubloxShapedOptions();  // benchmarkOptions() without the IMU
+TcProblem ubloxShapedProblem(double duration_s, const EstimatorOptions& options);
+
 }  // namespace canyon::bench

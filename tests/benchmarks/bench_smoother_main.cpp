@@ -52,16 +52,21 @@ struct RunOptions {
   bool whole_log = true;
   double wildfire_threshold = std::nan("");  // NaN: the configured one
   bool robust = false;               // the robust-update cases instead of the solver comparison
+  bool ublox = false;                // issue 15's problem shape beside the 1 Hz case
 };
 
-// The robust update at a 30 s window, GPS and BeiDou: the open-sky drive at 1 Hz (about 23
-// signals an epoch) and the urban drive (NLOS in the data, fewer signals) at 1 Hz and 5 Hz, each
-// loss on the incremental Cholesky path; iterations per update
-// and how many ended without converging beside the times.
+// The robust update at a 30 s window: GPS and BeiDou, the open-sky drive at 1 Hz (about 23
+// signals an epoch) and the urban drive (NLOS in the data, fewer signals) at 1 Hz and 5 Hz; and
+// the u-blox shape (5 Hz, GPS + GLONASS, no IMU, about 15 signals). Each loss on the incremental
+// Cholesky path; iterations per update and how many ended without converging beside the times.
 int runRobust(const RunOptions& ro) {
   const double duration = ro.quick ? 60 : std::min(ro.duration_s, 300.0);
-  struct Case { const char* name; double rate_hz; bool buildings; };
-  const Case cases[] = {{"1 Hz, open sky", 1, false}, {"1 Hz, urban", 1, true}, {"5 Hz, urban", 5, true}};
+  enum class Data { OpenSky, Urban, Ublox };
+  struct Case { const char* name; double rate_hz; Data data; };
+  const Case cases[] = {{"1 Hz, open sky", 1, Data::OpenSky},
+                        {"1 Hz, urban", 1, Data::Urban},
+                        {"5 Hz, urban", 5, Data::Urban},
+                        {"5 Hz, GPS+GLONASS", 5, Data::Ublox}};
   std::printf("canyon-bench-smoother --robust: FGO-TC on the bundled scenario, open sky and urban (NLOS and "
               "multipath), %g s drive, 30 s window, incremental Cholesky; load average %s\n",
               duration, loadAverage().c_str());
@@ -70,12 +75,14 @@ int runRobust(const RunOptions& ro) {
               "iter max", "unconverged");
   bool met = true;
   for (const Case& c : cases) {
+    if (ro.ublox && c.data != Data::Ublox) continue;  // --robust --ublox: that shape only
     for (LossKind loss : {LossKind::None, LossKind::Huber, LossKind::Cauchy, LossKind::Mixture}) {
-      EstimatorOptions options = benchmarkOptions();
+      EstimatorOptions options = c.data == Data::Ublox ? ubloxShapedOptions() : benchmarkOptions();
       options.gnss.pseudorange_loss.kind = loss;
       options.gnss.pseudorange_loss.scale = loss == LossKind::Cauchy ? 2.3849 : 1.345;
-      const TcProblem problem = c.buildings ? urbanProblem(duration, c.rate_hz, false, options)
-                                            : buildTcProblem(openSkyLog(duration).records, options);
+      const TcProblem problem = c.data == Data::Urban   ? urbanProblem(duration, c.rate_hz, false, options)
+                                : c.data == Data::Ublox ? ubloxShapedProblem(duration, options)
+                                                        : buildTcProblem(openSkyLog(duration).records, options);
       auto smoother = makeSolver(Solver::IncrementalCholesky, 30, options);
       const EpochTimes t = replay(*smoother, problem, 0, false);
       const size_t from = static_cast<size_t>(30 * c.rate_hz) + 1;
@@ -90,8 +97,51 @@ int runRobust(const RunOptions& ro) {
   return 0;
 }
 
+// Issue 15's problem shape (5 Hz, GPS + GLONASS, about 15 satellites, no IMU; 1372 epochs like
+// its urban log) beside today's 1 Hz open-sky case (GPS + BeiDou, IMU), the Gaussian model, at
+// the windows real-time users run: p50 / p99 / max over the epochs after the window filled, and
+// the total of all updates (the figure the issue compares with GTSAM's).
+int runUblox(const RunOptions& ro) {
+  struct Shape { const char* name; TcProblem problem; double rate_hz; };
+  const double ublox_s = ro.quick ? 60 : 1372 / 5.0 - 0.1;  // 1372 epochs at 5 Hz
+  const double today_s = ro.quick ? 120 : ro.duration_s;
+  const Shape shapes[] = {{"1 Hz, GPS+BeiDou, IMU", openSkyProblem(today_s), 1},
+                          {"5 Hz, GPS+GLONASS, no IMU", ubloxShapedProblem(ublox_s, ubloxShapedOptions()), 5}};
+  std::vector<double> windows = ro.quick ? std::vector<double>{1, 30} : std::vector<double>{1, 5, 10, 30, kInf};
+  if (!ro.windows.empty()) {
+    windows.clear();
+    for (double w : ro.windows) windows.push_back(w > 0 ? w : kInf);
+  }
+  std::vector<Solver> solvers;
+  for (Solver s : {Solver::IncrementalCholesky, Solver::IncrementalQr})
+    if (ro.solvers.empty() || std::find(ro.solvers.begin(), ro.solvers.end(), solverName(s)) != ro.solvers.end())
+      solvers.push_back(s);
+  std::printf("canyon-bench-smoother --ublox: FGO-TC, Gaussian model, open sky; load average %s\n", loadAverage().c_str());
+  for (const Shape& shape : shapes)
+    std::printf("  %-27s %5zu epochs, %.1f pseudoranges per epoch from %d constellations\n", shape.name,
+                shape.problem.epochs.size(), shape.problem.mean_satellites, shape.problem.constellations);
+  std::printf("per-epoch update time (update() and reading the newest estimate), ms of thread CPU time, over the "
+              "epochs after the window has filled; total: all updates, s of thread CPU [wall]\n\n");
+  std::printf("%-27s %-7s %-22s %9s %9s %9s %18s\n", "shape", "window", "solver", "p50", "p99", "max", "total s [wall]");
+  for (const Shape& shape : shapes)
+    for (double w : windows)
+      for (Solver s : solvers) {
+        const EstimatorOptions options = shape.rate_hz == 5 ? ubloxShapedOptions() : benchmarkOptions();
+        auto smoother = makeSolver(s, w, options);
+        const EpochTimes t = replay(*smoother, shape.problem, 0, false);
+        const size_t from = std::isfinite(w) ? static_cast<size_t>(w * shape.rate_hz) + 1 : 0;
+        const Percentiles p = percentiles(t.cpu_s, from);
+        std::printf("%-27s %-7s %-22s %9.3f %9.3f %9.3f %8.3f [%7.3f]\n", shape.name, windowLabel(w).c_str(),
+                    solverName(s).c_str(), p.p50 * 1e3, p.p99 * 1e3, p.max * 1e3, t.total_cpu_s, t.total_wall_s);
+        std::fflush(stdout);
+      }
+  std::printf("\nload average at the end %s\n", loadAverage().c_str());
+  return 0;
+}
+
 int run(const RunOptions& ro) {
   if (ro.robust) return runRobust(ro);
+  if (ro.ublox) return runUblox(ro);
   const bool quick = ro.quick;
   const double duration = quick ? 180 : ro.duration_s;
   std::vector<double> windows = quick ? std::vector<double>{1, 10, 30, kInf} : std::vector<double>{1, 5, 10, 30, 256, kInf};
@@ -194,6 +244,9 @@ int main(int argc, char** argv) {
   app.add_option("--wildfire-threshold", o.wildfire_threshold, "incremental paths: back-substitution threshold (default: config)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--robust", o.robust, "the robust-update cases (urban drive, 30 s window, every loss)");
+  app.add_flag("--ublox", o.ublox,
+               "issue 15's shape (5 Hz, GPS + GLONASS, no IMU) beside the 1 Hz case, windows 1 5 10 30 batch; "
+               "with --robust: only the robust cases of that shape");
   bool no_whole_log = false;
   app.add_flag("--no-whole-log", no_whole_log, "skip the 1-hour batch run");
   CLI11_PARSE(app, argc, argv);

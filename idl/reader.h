@@ -3,6 +3,7 @@
 // (TopicTraits<T>). take() hands out samples as a SampleBatch<T>, which frees their memory.
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -46,15 +47,8 @@ class Reader {
     }
     const dds_time_t deadline = deadlineAfter(timeout);
     SampleBatch<T> batch;
-    std::vector<void*> slots(max_samples);
     while (true) {
-      batch.prepare(max_samples);
-      for (std::size_t i = 0; i < max_samples; ++i) slots[i] = batch.slot(i);
-      const dds_return_t taken =
-          checkDds(dds_take(entity_.get(), slots.data(), batch.infoSlots(), max_samples,
-                            static_cast<std::uint32_t>(max_samples)),
-                   "dds_take(" + topic_.name() + ")");
-      batch.keepValid(static_cast<std::size_t>(taken));
+      takeAvailable(batch, max_samples);
       if (!batch.empty() || dds_time() >= deadline) return batch;
       waitset_.waitUntil(deadline);
     }
@@ -69,6 +63,28 @@ class Reader {
   const std::string& topicName() const { return topic_.name(); }
 
  private:
+  // Slots handed to one dds_take. Taking in chunks keeps the cost of a take proportional to what
+  // the reader holds, not to max_samples: every slot offered is zeroed before and freed after.
+  static constexpr std::size_t kChunk = 64;
+
+  // Appends to `batch` what the reader holds, up to max_samples in all, chunk by chunk until a
+  // chunk comes back short.
+  void takeAvailable(SampleBatch<T>& batch, std::size_t max_samples) {
+    void* slots[kChunk];
+    while (batch.size() < max_samples) {
+      const std::size_t offered = std::min(kChunk, max_samples - batch.size());
+      const std::size_t first = batch.extend(offered);
+      for (std::size_t i = 0; i < offered; ++i) slots[i] = batch.slot(first + i);
+      const dds_return_t taken =
+          checkDds(dds_take(entity_.get(), slots, batch.infoSlots(first), offered, static_cast<std::uint32_t>(offered)),
+                   "dds_take(" + topic_.name() + ")");
+      // Short: the reader is empty. (Dropped notifications do not make a chunk short.)
+      const bool drained = static_cast<std::size_t>(taken) < offered;
+      batch.keepValid(first, static_cast<std::size_t>(taken));
+      if (drained) return;
+    }
+  }
+
   // Declaration order is destruction order reversed: waitset, condition, reader, topic.
   Topic<T> topic_;
   Entity entity_;

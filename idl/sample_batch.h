@@ -46,21 +46,23 @@ class SampleBatch {
   template <class>
   friend class Reader;
 
-  // `count` zeroed slots for dds_take to deserialize into.
-  void prepare(std::size_t count) {
-    freeAll();
-    samples_.assign(count, T{});
-    infos_.assign(count, dds_sample_info_t{});
+  // Appends `count` zeroed slots for dds_take to deserialize into; returns the first one's index.
+  std::size_t extend(std::size_t count) {
+    const std::size_t first = samples_.size();
+    samples_.resize(first + count, T{});
+    infos_.resize(first + count, dds_sample_info_t{});
+    return first;
   }
   T* slot(std::size_t i) { return &samples_[i]; }
-  dds_sample_info_t* infoSlots() { return infos_.data(); }
+  dds_sample_info_t* infoSlots(std::size_t first) { return infos_.data() + first; }
 
-  // Keeps the first `taken` slots that carry data (dropping dispose/unregister
-  // notifications, which have only the key), freeing everything else.
-  void keepValid(std::size_t taken) {
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < samples_.size(); ++i) {
-      if (i < taken && infos_[i].valid_data) {
+  // Of the slots from `first` on, keeps the first `taken` that carry data (dropping
+  // dispose/unregister notifications, which have only the key) and frees those it drops; the
+  // slots dds_take did not fill are still zero and are simply cut off.
+  void keepValid(std::size_t first, std::size_t taken) {
+    std::size_t kept = first;
+    for (std::size_t i = first; i < first + taken; ++i) {
+      if (infos_[i].valid_data) {
         if (kept != i) {
           samples_[kept] = samples_[i];  // moves the buffers' ownership bitwise
           infos_[kept] = infos_[i];

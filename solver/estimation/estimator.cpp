@@ -14,8 +14,9 @@
 
 namespace canyon {
 namespace {
-// Before the first epoch only this much IMU is kept: the first interval needs just the sample at
-// or before the first state, and a stream without usable GNSS must not grow memory for ever.
+// Before the first epoch at least this much IMU is kept (at most twice as much): the first
+// interval needs just the sample at or before the first state, and a stream without usable GNSS
+// must not grow memory for ever.
 constexpr GpsNanos kImuKeptBeforeInitialization = 10 * kNanosPerSecond;
 
 // A refused epoch: a late one is out of order, any other is the model's refusal.
@@ -64,7 +65,10 @@ std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
   if (initialized_ && s.time < last_epoch_time_)
     return Refusal{RefusalCode::OutOfOrder, "IMU sample is older than the last processed epoch"};
   if (options_.use_imu) imu_.push_back(s);
-  if (!initialized_) pruneImu(s.time - kImuKeptBeforeInitialization);
+  // Pruned once the oldest sample is twice the span old, not at every sample: erasing the front
+  // of the buffer moves all of it, which at every sample of a fast IMU would cost O(n) each.
+  if (!initialized_ && imu_.size() > 1 && imu_.front().time < s.time - 2 * kImuKeptBeforeInitialization)
+    pruneImu(s.time - kImuKeptBeforeInitialization);
   return std::nullopt;
 }
 

@@ -11,6 +11,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Real-time pacing writes a record up to this much before its due time (see streamFrom).
+constexpr std::chrono::milliseconds kPacingSlack{1};
+
 bool isEpochRecord(const LogRecord& r) {
   const RecordKind k = recordKind(r);
   return k == RecordKind::Gnss || k == RecordKind::Fix;
@@ -178,8 +181,10 @@ StreamReport LogStreamer::streamFrom(const std::function<const LogRecord*()>& ne
     if (options_.pacing == Pacing::RealTimeMultiple) {
       const auto due = start + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(secondsBetween(*t0, t) / options_.rate));
-      // Sleep by waiting for acks, so that the server's ack writer is never held up.
-      while (Clock::now() < due) takeAcks(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(50)));
+      // Sleep by waiting for acks, so that the server's ack writer is never held up. What is due
+      // within kPacingSlack goes out now: a fast IMU then costs one wait per burst, not per sample.
+      while (Clock::now() < due - kPacingSlack)
+        takeAcks(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(50)));
     }
     if (options_.pacing == Pacing::FlowControlled && epoch_record) {
       const auto deadline = Clock::now() + options_.ack_timeout;

@@ -4,7 +4,8 @@
 // Pacing:
 //   FlowControlled     as fast as the server takes it: at most max_in_flight GNSS samples are
 //                      sent and not yet acknowledged (EpochAck); nothing is ever dropped.
-//   RealTimeMultiple   at `rate` x the log's own time (50 = fifty times real time).
+//   RealTimeMultiple   at `rate` x the log's own time (50 = fifty times real time); a record
+//                      goes out up to 1 ms before its time, so that a fast IMU is written in bursts.
 //   AsFastAsPossible   no pacing; the sensor topics' KEEP_ALL back-pressure is the only brake.
 // In every mode a write the server's full reader refused (DDS timeout) is retried, the acks are
 // taken as they come, and the end waits (bounded by ack_timeout) for the ack of every GNSS sample

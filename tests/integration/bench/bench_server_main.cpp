@@ -18,10 +18,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "clients/common/log_streamer.h"
@@ -167,12 +170,56 @@ LatencyResult measureLatency(Bench b, const std::vector<LogRecord>& records, con
   return result;
 }
 
+// CPU time (user + system) of the threads of process `pid` (0: this process), s, by thread name:
+// the server's main thread is "canyon-server", Cyclone's receive thread "recvUC". Read from
+// /proc, so that a figure on a shared machine counts the work, not the wait for a core.
+std::map<std::string, double> threadCpuSeconds(pid_t pid) {
+  std::map<std::string, double> out;
+  const std::string task = pid == 0 ? "/proc/self/task" : fmt::format("/proc/{}/task", pid);
+  const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(task, ec)) {
+    std::ifstream in(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(in, line)) continue;
+    const auto open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    std::string field;
+    double utime = 0, stime = 0;
+    for (int i = 3; i <= 15 && rest >> field; ++i) {  // fields 14 and 15: utime, stime (ticks)
+      if (i == 14) utime = std::stod(field);
+      if (i == 15) stime = std::stod(field);
+    }
+    out[line.substr(open + 1, close - open - 1)] += (utime + stime) / tick;
+  }
+  return out;
+}
+
+// Main thread, Cyclone's receive threads, all threads: CPU seconds used between two readings.
+struct CpuSplit {
+  double main = 0, receive = 0, total = 0;
+};
+CpuSplit cpuBetween(const std::map<std::string, double>& before, const std::map<std::string, double>& after,
+                    const std::string& main_thread) {
+  CpuSplit c;
+  for (const auto& [name, seconds] : after) {
+    const auto it = before.find(name);
+    const double used = seconds - (it == before.end() ? 0.0 : it->second);
+    c.total += used;
+    if (name == main_thread) c.main += used;
+    if (name.rfind("recv", 0) == 0) c.receive += used;
+  }
+  return c;
+}
+
 struct RateResult {
   double rate = 0;          // samples/s (IMU) or x real time (replay)
   std::uint64_t sent = 0, received = 0, lost = 0;
   double data_s = 0, wall_s = 0;
   double catch_up_s = 0;    // from the last write to the last acknowledgement
   bool on_schedule = false;
+  CpuSplit server_cpu, writer_cpu;  // while streaming and catching up
   bool ok() const { return sent == received && lost == 0 && on_schedule; }
 };
 
@@ -190,8 +237,11 @@ RateResult streamAndCount(Bench b, const std::vector<LogRecord>& records, double
   o.ack_timeout = 30s;
   LogStreamer streamer(participant, b.qos(), o);
   if (!streamer.waitForServer() || !status.waitForMatch(20s)) throw std::runtime_error("no server within 20 s");
+  const auto server_before = threadCpuSeconds(server.pid()), writer_before = threadCpuSeconds(0);
   const StreamReport report = streamer.stream(records);
   RateResult r;
+  r.server_cpu = cpuBetween(server_before, threadCpuSeconds(server.pid()), "canyon-server");
+  r.writer_cpu = cpuBetween(writer_before, threadCpuSeconds(0), "canyon-bench-se");
   r.sent = report.imu_sent;
   r.data_s = report.data_seconds;
   r.wall_s = report.send_seconds;
@@ -211,6 +261,16 @@ RateResult streamAndCount(Bench b, const std::vector<LogRecord>& records, double
   r.lost = c.lost;
   server.stop();
   return r;
+}
+
+// Runs the rates in increasing order until one is not kept up with; returns the highest that was.
+double highestKeptUp(const std::vector<double>& rates, const std::function<RateResult(double)>& run) {
+  double best = 0;
+  for (double rate : rates) {
+    if (!run(rate).ok()) break;
+    best = rate;
+  }
+  return best;
 }
 
 // Stationary IMU samples at `rate` Hz for `seconds` (with attitude), no GNSS: the ingest path only.
@@ -259,7 +319,12 @@ int main(int argc, char** argv) {
   app.add_option("--imu-seconds", imu_seconds, "seconds streamed at each IMU rate (default 5)");
   app.add_option("--imu-rates", imu_rates, "IMU rates to try, samples/s, increasing")->delimiter(',');
   app.add_option("--replay-speeds", replay_speeds, "replay speeds to try, x real time, increasing")->delimiter(',');
+  std::vector<std::string> stages{"latency", "imu", "replay"};
+  app.add_option("--stages", stages, "stages to run: latency, imu, replay (default all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"latency", "imu", "replay"}));
   CLI11_PARSE(app, argc, argv);
+  const auto runs = [&](const char* stage) { return std::find(stages.begin(), stages.end(), stage) != stages.end(); };
 
   try {
     ::setenv("CYCLONEDDS_URI", ("file://" + bundledDdsConfigPath()).c_str(), 1);  // loopback only, always
@@ -278,60 +343,69 @@ int main(int argc, char** argv) {
                              command, utcNow(), std::thread::hardware_concurrency(), loadAverage());
     const char* default_backend =
         EstimatorOptions{}.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference";
-    std::cout << fmt::format("### End-to-end latency, GNSS epoch written -> fgo-tc estimate received\n\n"
-                             "Simulated urban drive, {:.0f} s ({} epochs), all four estimators (Levenberg-Marquardt, "
-                             "the default), one epoch in flight; the last epoch (no IMU after it, so it waits the "
-                             "0.5 s IMU hold) is not timed. The server's own fgo-tc update time (Status) is the "
-                             "estimator's share.\n\n",
-                             duration, log.stats.gnss_epochs);
-    std::cout << "| smoother | window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) | load after |\n"
-                 "|---|---|---|---|---|---|---|---|\n";
-    for (const std::string backend : {"reference", "incremental"})
-      for (const std::string window : {"30", "batch"}) {
-        const LatencyResult r = measureLatency(bench, records, window, backend);
-        std::cout << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} | {} |\n", backend,
-                                 window == "batch" ? "batch" : window + " s", r.ms.size(), percentile(r.ms, 50),
-                                 percentile(r.ms, 99), percentile(r.ms, 100), r.status.fgo_tc_p50_us / 1000,
-                                 r.status.fgo_tc_p99_us / 1000, loadAverage())
+    if (runs("latency")) {
+      std::cout << fmt::format("### End-to-end latency, GNSS epoch written -> fgo-tc estimate received\n\n"
+                               "Simulated urban drive, {:.0f} s ({} epochs), all four estimators (Levenberg-Marquardt, "
+                               "the default), one epoch in flight; the last epoch (no IMU after it, so it waits the "
+                               "0.5 s IMU hold) is not timed. The server's own fgo-tc update time (Status) is the "
+                               "estimator's share.\n\n",
+                               duration, log.stats.gnss_epochs);
+      std::cout << "| smoother | window | epochs | p50 (ms) | p99 (ms) | max (ms) | server fgo-tc update p50 / p99 (ms) | load after |\n"
+                   "|---|---|---|---|---|---|---|---|\n";
+      for (const std::string backend : {"reference", "incremental"})
+        for (const std::string window : {"30", "batch"}) {
+          const LatencyResult r = measureLatency(bench, records, window, backend);
+          std::cout << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} | {} |\n", backend,
+                                   window == "batch" ? "batch" : window + " s", r.ms.size(), percentile(r.ms, 50),
+                                   percentile(r.ms, 99), percentile(r.ms, 100), r.status.fgo_tc_p50_us / 1000,
+                                   r.status.fgo_tc_p99_us / 1000, loadAverage())
+                    << std::flush;
+        }
+    }
+
+    if (runs("imu")) {
+      std::cout << fmt::format("\n### Highest sustained IMU rate, one vehicle, real time, zero loss\n\n"
+                               "Stationary IMU samples only, {:.0f} s per rate; counted by the server from seq numbers "
+                               "(Status). On schedule: the last sample written within 10 % + 0.2 s of real time. "
+                               "CPU: microseconds of CPU time per sample (user + system, from /proc) of the "
+                               "server's main thread, its DDS receive thread and all its threads, and of the "
+                               "writing process's main thread (the load of the machine does not enter it).\n\n"
+                               "| IMU rate (samples/s) | sent | received | lost | writing took (s) | on schedule | "
+                               "server CPU us/sample main / receive / all | writer CPU us/sample |\n"
+                               "|---|---|---|---|---|---|---|---|\n",
+                               imu_seconds);
+      const double best_imu = highestKeptUp(imu_rates, [&](double rate) {
+        const RateResult r = streamAndCount(bench, syntheticImu(rate, imu_seconds), 1.0, {}, "bench-imu");
+        const double per = 1e6 / std::max<double>(1, static_cast<double>(r.sent));
+        std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {} | {:.2f} / {:.2f} / {:.2f} | {:.2f} |\n", rate,
+                                 r.sent, r.received, r.lost, r.wall_s, r.on_schedule ? "yes" : "no",
+                                 r.server_cpu.main * per, r.server_cpu.receive * per, r.server_cpu.total * per,
+                                 r.writer_cpu.main * per)
                   << std::flush;
-      }
-
-    std::cout << fmt::format("\n### Highest sustained IMU rate, one vehicle, real time, zero loss\n\n"
-                             "Stationary IMU samples only, {:.0f} s per rate; counted by the server from seq numbers "
-                             "(Status). On schedule: the last sample written within 10 % + 0.2 s of real time.\n\n"
-                             "| IMU rate (samples/s) | sent | received | lost | writing took (s) | on schedule |\n"
-                             "|---|---|---|---|---|---|\n",
-                             imu_seconds);
-    double best_imu = 0;
-    for (double rate : imu_rates) {
-      const RateResult r = streamAndCount(bench, syntheticImu(rate, imu_seconds), 1.0, {}, "bench-imu");
-      std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {} |\n", rate, r.sent, r.received, r.lost, r.wall_s,
-                               r.on_schedule ? "yes" : "no")
-                << std::flush;
-      if (!r.ok()) break;
-      best_imu = rate;
+        return r;
+      });
+      std::cout << fmt::format("\nHighest rate with zero loss on schedule: **{:.0f} samples/s** (load average after: {}).\n",
+                               best_imu, loadAverage());
     }
-    std::cout << fmt::format("\nHighest rate with zero loss on schedule: **{:.0f} samples/s** (load average after: {}).\n",
-                             best_imu, loadAverage());
 
-    std::cout << fmt::format("\n### Replay speed, 100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators, {} "
-                             "smoother (the default)\n\n"
-                             "Kept up: the last record written within 10 % + 0.2 s of the data's time at that "
-                             "speed, and the last epoch acknowledged within 1 s after it (0.5 s of which is the IMU "
-                             "hold of the last epoch).\n\n"
-                             "| speed (x real time) | IMU sent | received | lost | writing took (s) | last ack after (s) | kept up |\n"
-                             "|---|---|---|---|---|---|---|\n",
-                             default_backend);
-    double best_speed = 0;
-    for (double speed : replay_speeds) {
-      const RateResult r = streamAndCount(bench, records, speed, {"--window", "30"}, "bench-replay");
-      std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {:.2f} | {} |\n", speed, r.sent, r.received, r.lost,
-                               r.wall_s, r.catch_up_s, r.on_schedule ? "yes" : "no")
-                << std::flush;
-      if (!r.ok()) break;
-      best_speed = speed;
+    if (runs("replay")) {
+      std::cout << fmt::format("\n### Replay speed, 100 Hz IMU + 1 Hz GNSS, window 30 s, all four estimators, {} "
+                               "smoother (the default)\n\n"
+                               "Kept up: the last record written within 10 % + 0.2 s of the data's time at that "
+                               "speed, and the last epoch acknowledged within 1 s after it (0.5 s of which is the IMU "
+                               "hold of the last epoch).\n\n"
+                               "| speed (x real time) | IMU sent | received | lost | writing took (s) | last ack after (s) | kept up |\n"
+                               "|---|---|---|---|---|---|---|\n",
+                               default_backend);
+      const double best_speed = highestKeptUp(replay_speeds, [&](double speed) {
+        const RateResult r = streamAndCount(bench, records, speed, {"--window", "30"}, "bench-replay");
+        std::cout << fmt::format("| {:.0f} | {} | {} | {} | {:.2f} | {:.2f} | {} |\n", speed, r.sent, r.received, r.lost,
+                                 r.wall_s, r.catch_up_s, r.on_schedule ? "yes" : "no")
+                  << std::flush;
+        return r;
+      });
+      std::cout << fmt::format("\nHighest replay speed kept up with, zero loss: **{:.0f}x real time**.\n", best_speed);
     }
-    std::cout << fmt::format("\nHighest replay speed kept up with, zero loss: **{:.0f}x real time**.\n", best_speed);
     std::cout << fmt::format("\nLoad average (1 / 5 / 15 min) at the end: {} ({}).\n", loadAverage(), utcNow());
   } catch (const std::exception& e) {
     std::cerr << "canyon-bench-server: " << e.what() << "\n";

@@ -24,6 +24,7 @@ class ServerProcess {
   int stop(std::chrono::seconds timeout = std::chrono::seconds(30));
   std::string log() const;  // everything it wrote so far
   const std::string& logPath() const { return log_path_; }
+  pid_t pid() const { return pid_; }
 
  private:
   pid_t pid_ = -1;

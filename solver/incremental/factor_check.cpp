@@ -7,9 +7,12 @@
 namespace canyon {
 
 void checkFactor(const Factor& factor, const std::vector<const VecX*>& states) {
-  const std::string where = std::string(factor.type()) + " factor on state " +
-                            (factor.keys().empty() ? std::string("(none)") : std::to_string(factor.keys().front()));
-  auto fail = [&](const std::string& why) { throw std::invalid_argument(where + ": " + why); };
+  // The message is built only when a check fails: this runs for every factor added.
+  auto fail = [&](const std::string& why) {
+    const std::string where = std::string(factor.type()) + " factor on state " +
+                              (factor.keys().empty() ? std::string("(none)") : std::to_string(factor.keys().front()));
+    throw std::invalid_argument(where + ": " + why);
+  };
   if (factor.keys().empty()) fail("it has no keys");
   if (states.size() != factor.keys().size()) fail("it has " + std::to_string(factor.keys().size()) + " keys but " +
                                                   std::to_string(states.size()) + " states were given");

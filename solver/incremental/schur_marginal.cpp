@@ -8,6 +8,39 @@
 
 namespace canyon {
 
+namespace {
+
+// Adds the rows' J_i^T J_j and J_i^T r into h and b. A one-row factor (a pseudorange: most of
+// what an eliminated state carries) is an outer product, added coefficient by coefficient: Eigen
+// would run its general matrix product for it, whose set-up costs more than the 14 x 14 products.
+// Each coefficient is the same single product added the same way, so h and b are bit for bit
+// the same as through Eigen's product.
+void accumulate(const ConsumedRows& r, const std::vector<int>& offsets, MatX& h, VecX& b) {
+  const std::vector<MatX>& jacobians = r.lin->jacobians;
+  const VecX& residual = r.lin->residual;
+  const size_t n = r.keys->size();
+  if (residual.size() == 1) {
+    for (size_t i = 0; i < n; ++i) {
+      const MatX& ji = jacobians[i];
+      for (Eigen::Index a = 0; a < ji.cols(); ++a) b(offsets[i] + a) += ji(0, a) * residual(0);
+      for (size_t j = 0; j < n; ++j) {
+        const MatX& jj = jacobians[j];
+        for (Eigen::Index c = 0; c < jj.cols(); ++c)
+          for (Eigen::Index a = 0; a < ji.cols(); ++a) h(offsets[i] + a, offsets[j] + c) += ji(0, a) * jj(0, c);
+      }
+    }
+    return;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const MatX& ji = jacobians[i];
+    b.segment(offsets[i], ji.cols()) += ji.transpose() * residual;
+    for (size_t j = 0; j < n; ++j)
+      h.block(offsets[i], offsets[j], ji.cols(), jacobians[j].cols()) += ji.transpose() * jacobians[j];
+  }
+}
+
+}  // namespace
+
 FactorPtr schurMarginal(StateKey eliminated, const std::vector<ConsumedRows>& rows,
                         const std::function<const VecX&(StateKey)>& point) {
   std::map<StateKey, int> dims;
@@ -24,15 +57,11 @@ FactorPtr schurMarginal(StateKey eliminated, const std::vector<ConsumedRows>& ro
   for (StateKey k : neighbors) { offset[k] = n; n += dims[k]; }
   MatX h = MatX::Zero(n, n);
   VecX b = VecX::Zero(n);
+  std::vector<int> offsets;
   for (const ConsumedRows& r : rows) {
-    const std::vector<StateKey>& keys = *r.keys;
-    for (size_t i = 0; i < keys.size(); ++i) {
-      const MatX& ji = r.lin->jacobians[i];
-      b.segment(offset[keys[i]], ji.cols()) += ji.transpose() * r.lin->residual;
-      for (size_t j = 0; j < keys.size(); ++j)
-        h.block(offset[keys[i]], offset[keys[j]], ji.cols(), r.lin->jacobians[j].cols()) +=
-            ji.transpose() * r.lin->jacobians[j];
-    }
+    offsets.clear();
+    for (StateKey key : *r.keys) offsets.push_back(offset[key]);
+    accumulate(r, offsets, h, b);
   }
   const int d = dims[eliminated];
   const MatX h_no = h.bottomLeftCorner(n - d, d);

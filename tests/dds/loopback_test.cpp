@@ -312,6 +312,49 @@ TEST(DdsLoopback, ControlRequestAndReplyTravelWithTheirIds) {
   EXPECT_EQ(got[0].window_s, 12.5);
 }
 
+// A take is served in chunks (Reader<T>::takeAvailable): one take must still return everything
+// the reader holds up to its limit, in order, with every sample's sequence intact after the
+// batch's storage grew from chunk to chunk, and no more than the limit.
+TEST(DdsLoopback, OneTakeReturnsAllItHoldsUpToTheLimitAcrossChunks) {
+  constexpr std::uint64_t kCount = 300;  // several chunks of 64
+  const QosOptions options = test::isolatedOptions();
+  const std::string vehicle = test::vehicleId("chunks");
+  Participant participant(test::testDomain());
+  Reader<canyon_v1_PseudorangeEpoch> reader(participant, options);
+  Writer<canyon_v1_PseudorangeEpoch> writer(participant, options);
+  ASSERT_TRUE(writer.waitForMatch(kMatchTimeout));
+  auto epochWith = [](std::uint64_t seq) {
+    PseudorangeEpoch e;
+    e.time = static_cast<GpsNanos>(seq + 1) * 200'000'000;
+    for (std::uint64_t i = 0; i < 1 + seq % 5; ++i) {
+      SatelliteObservation& o = e.observations.emplace_back();
+      o.prn = static_cast<int>(1 + i);
+      o.pseudorange = 2.1e7 + static_cast<double>(seq) + 0.25 * static_cast<double>(i);
+      o.sat_position = Vec3(1.5e7, -2.1e7, 1.1e7);
+      o.cn0 = 40;
+    }
+    return e;
+  };
+  for (std::uint64_t seq = 0; seq < kCount; ++seq) writer.write(toWire(epochWith(seq), vehicle, seq));
+  ASSERT_TRUE(writer.waitForAcks(30s));  // all of them are in the reader now
+
+  const SampleBatch<canyon_v1_PseudorangeEpoch> first = reader.take(100, 10s);
+  ASSERT_EQ(first.size(), 100u);  // the limit, though more are held
+  const SampleBatch<canyon_v1_PseudorangeEpoch> rest = reader.take(1000, 10s);
+  ASSERT_EQ(rest.size(), kCount - 100);  // everything else, in one take
+  for (std::uint64_t seq = 0; seq < kCount; ++seq) {
+    const canyon_v1_PseudorangeEpoch& sample = seq < 100 ? first[seq] : rest[seq - 100];
+    ASSERT_EQ(sample.seq, seq);
+    const Decoded<PseudorangeEpoch> back = fromWire(sample);
+    ASSERT_TRUE(back.ok()) << back.reason();
+    const PseudorangeEpoch expected = epochWith(seq);
+    ASSERT_EQ(back.value().observations.size(), expected.observations.size()) << "seq " << seq;
+    for (std::size_t i = 0; i < expected.observations.size(); ++i)
+      EXPECT_EQ(bitsOf(back.value().observations[i].pseudorange), bitsOf(expected.observations[i].pseudorange));
+  }
+  EXPECT_TRUE(reader.take(16).empty());
+}
+
 TEST(DdsErrors, FailedCallThrowsDdsErrorNamingTheCallAndTheCode) {
   Participant participant(test::testDomain());
   const Qos qos = Qos::forProfile(QosProfile::Stream);

@@ -50,6 +50,7 @@ constellation:
   gps: true                    # 24 nominal slots of the GPS SPS Performance Standard
   beidou: true                 # MEO Walker 24/3/1
   beidou_geo_igso: true        # plus 5 GEO and 3 IGSO
+  glonass: false               # 24 slots in three planes at 64.8 deg
   elevation_mask_deg: 10
   satellite_clock_max_s: 0.001 # satellite clock offsets uniform in +-1 ms (reported)
   satellite_clock_drift_max: 1e-11

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "solver/core/chi_square.h"
+#include "solver/ins/so3.h"
 
 namespace canyon {
 namespace {
@@ -110,10 +111,18 @@ EkfUpdateSummary Ekf::update(const std::vector<FactorPtr>& measurements, const C
   const Eigen::LLT<MatX> llt(s);
   if (llt.info() != Eigen::Success) return summary;
   const MatX k = llt.solve(ph.transpose()).transpose();
-  mean_ -= k * r;
+  const VecX dx = -(k * r);
+  if (manifold_.euclidean()) mean_ += dx;
+  else manifold_.retract(mean_, dx);
   // Joseph form keeps the covariance symmetric positive definite.
   const MatX ikh = MatX::Identity(n, n) - k * h;
   covariance_ = ikh * covariance_ * ikh.transpose() + k * k.transpose();
+  if (!manifold_.euclidean()) {
+    // The attitude error was about the old mean; about R Exp(dphi) it is Jr(dphi) times it.
+    MatX reset = MatX::Identity(n, n);
+    for (int o : manifold_.rotationOffsets()) reset.block<3, 3>(o, o) = ins::rightJacobian(dx.segment<3>(o));
+    covariance_ = reset * covariance_ * reset.transpose();
+  }
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   summary.measurements = static_cast<int>(r.size());
   summary.innovation_chi2 = r.dot(llt.solve(r));

@@ -8,6 +8,7 @@
 #include "solver/core/estimator_options.h"
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
+#include "solver/core/state_manifold.h"
 
 namespace canyon {
 
@@ -23,6 +24,14 @@ class Ekf {
   void initialize(const VecX& mean, const MatX& covariance);
   bool initialized() const { return mean_.size() > 0; }
   void predict(const ProcessModel& model);
+  // A prediction that is not x' = F x + u (the strapdown mechanisation): `step(mean, covariance)`
+  // moves both.
+  template <class Step>
+  void predictWith(Step&& step) { step(mean_, covariance_); }
+  // Rotation blocks of the state (the strapdown attitude): an update then retracts on SO(3) and
+  // carries the covariance to the new mean's tangent (the reset Jr(dphi) P Jr(dphi)^T).
+  // Default: Euclidean, x += dx.
+  void setManifold(const StateManifold& manifold) { manifold_ = manifold; }
   // Factors must each refer to one state (the current one); they are linearised at the current mean.
   // With the check enabled, measurements whose innovations fail it are excluded first.
   EkfUpdateSummary update(const std::vector<FactorPtr>& measurements, const ConsistencyCheck& check = {});
@@ -33,6 +42,7 @@ class Ekf {
  private:
   VecX mean_;
   MatX covariance_;
+  StateManifold manifold_;
 };
 
 }  // namespace canyon

@@ -1,16 +1,47 @@
 #include "solver/estimation/ekf_estimator.h"
 
+#include "solver/estimation/strapdown_prediction.h"
+
 namespace canyon {
 
 void EkfEstimator::initializeState(StateKey key, GpsNanos time, const VecX& mean, const VecX& sigmas) {
   ekf_.initialize(mean, sigmas.array().square().matrix().asDiagonal());
+  ekf_.setManifold(stateManifold());
   key_ = key;
   time_ = time;
 }
 
+bool EkfEstimator::predictStrapdown(Ekf& ekf, GpsNanos time) const {
+  const ins::ImuIntervals imu = strapdownIntervals(time_, time);
+  const ins::ImuNoise& noise = options().imu_noise;
+  if (imu.refusal) {
+    const double dt = secondsBetween(time_, time);
+    ekf.predictWith([&](VecX& mean, MatX& covariance) {
+      predictWithoutImu(coupling(), dt, noise, options().process, mean, covariance);
+    });
+    return false;
+  }
+  ekf.predictWith([&](VecX& mean, MatX& covariance) {
+    canyon::predictStrapdown(coupling(), imu.intervals, noise, options().process, mean, covariance);
+  });
+  return true;
+}
+
+std::optional<StateEstimate> EkfEstimator::predictedAt(GpsNanos time) const {
+  if (!initialized() || time <= time_) return std::nullopt;
+  Ekf ekf = ekf_;
+  if (strapdown()) predictStrapdown(ekf, time);
+  else ekf.predict(transitionBetween(time_, time, ekf.mean().segment<3>(StateLayout::kPosition)));
+  return estimateOf(ekf, time, time);
+}
+
 void EkfEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                                 const std::vector<FactorPtr>& measurements, EpochResult& result) {
-  if (transition) ekf_.predict(*transition);
+  if (strapdown()) {
+    if (time != time_) result.used_imu = predictStrapdown(ekf_, time);
+  } else if (transition) {
+    ekf_.predict(*transition);
+  }
   const EkfUpdateSummary s = ekf_.update(measurements, options().ekf_consistency);
   key_ = key;
   time_ = time;
@@ -21,8 +52,8 @@ void EkfEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional
   result.window = {result.newest};
 }
 
-StateEstimate EkfEstimator::current() const {
-  return {key_, time_, ekf_.mean(), ekf_.covariance().block<3, 3>(StateLayout::kPosition, StateLayout::kPosition)};
+StateEstimate EkfEstimator::estimateOf(const Ekf& ekf, StateKey key, GpsNanos time) const {
+  return {key, time, ekf.mean(), ekf.covariance().block<3, 3>(StateLayout::kPosition, StateLayout::kPosition)};
 }
 
 std::vector<StateEstimate> EkfEstimator::heldStates() const {

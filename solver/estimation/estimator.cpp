@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "solver/estimation/ekf_estimator.h"
 #include "solver/estimation/fgo_estimator.h"
 #include "solver/factors/position_fix_factor.h"
@@ -11,6 +13,7 @@
 #include "solver/geodesy.h"
 #include "solver/gnss/spp.h"
 #include "solver/gnss/weighting.h"
+#include "solver/ins/so3.h"
 
 namespace canyon {
 namespace {
@@ -47,6 +50,27 @@ std::optional<EstimatorKind> parseEstimatorKind(std::string_view name) {
 
 Estimator::Estimator(EstimatorKind kind, const EstimatorOptions& options) : kind_(kind), options_(options) {
   if (options_.gnss.pseudorange_loss.kind == LossKind::Mixture) mixture_.emplace(options_.gnss.pseudorange_mixture);
+  // Without the IMU there is nothing to mechanise: the constant-velocity model of the GNSS state.
+  // The factor graph has no preintegration factors between strapdown states yet: until it does it
+  // keeps the GNSS state (constant velocity, as for any IMU without an attitude).
+  if (options_.use_imu && options_.imu.mechanisation == ImuMechanisation::Strapdown && !isFactorGraph(kind)) {
+    options_.imu_noise.validate();
+    alignment_.emplace();
+  }
+}
+
+int Estimator::stateDimension() const {
+  return strapdown() ? StateLayout::strapdownDimension(coupling()) : StateLayout::dimension(coupling());
+}
+
+StateManifold Estimator::stateManifold() const {
+  if (!strapdown()) return {};
+  return StateManifold::withRotationsAt({StateLayout::attitudeIndex(coupling())});
+}
+
+std::optional<AntennaOffset> Estimator::antennaOffset() const {
+  if (!strapdown() || options_.imu.lever_arm.isZero()) return std::nullopt;
+  return AntennaOffset{StateLayout::attitudeIndex(coupling()), options_.imu.lever_arm};
 }
 
 std::unique_ptr<Estimator> Estimator::create(EstimatorKind kind, const EstimatorOptions& options) {
@@ -64,6 +88,7 @@ std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
   if (initialized_ && s.time < last_epoch_time_)
     return Refusal{RefusalCode::OutOfOrder, "IMU sample is older than the last processed epoch"};
   if (options_.use_imu) imu_.push_back(s);
+  if (alignment_ && !initialized_) alignment_->addImu(s);
   if (!initialized_) pruneImu(s.time - kImuKeptBeforeInitialization);
   return std::nullopt;
 }
@@ -74,6 +99,23 @@ std::optional<Refusal> Estimator::insertEpoch(GpsNanos, const std::vector<Factor
 
 ProcessModel Estimator::transitionBetween(GpsNanos t0, GpsNanos t1, const Vec3& anchor) const {
   return makeProcessModel(coupling(), integrateImu(imu_, t0, t1, options_.imu), anchor, options_.process);
+}
+
+ins::ImuIntervals Estimator::strapdownIntervals(GpsNanos t0, GpsNanos t1) const {
+  const double max_gap = options_.imu.max_gap_s;
+  if (imu_.empty() || imu_.back().time >= t1 || t1 <= t0) return ins::intervalsBetween(imu_, t0, t1, max_gap);
+  const ImuSample& last = imu_.back();
+  if (secondsBetween(last.time, t1) > max_gap) {
+    ins::ImuIntervals out;
+    out.refusal = Refusal{RefusalCode::BadCount, fmt::format("IMU interval [{}, {}] ns: the newest IMU sample ({} ns) is "
+                                                             "{:.3f} s older than its end, over {:.3f} s",
+                                                             t0, t1, last.time, secondsBetween(last.time, t1), max_gap)};
+    return out;
+  }
+  ins::ImuIntervals out;
+  if (last.time > t0) out = ins::intervalsBetween(imu_, t0, last.time, max_gap);
+  if (!out.refusal) out.intervals.push_back({last.specific_force, last.angular_rate, secondsBetween(std::max(t0, last.time), t1)});
+  return out;
 }
 
 std::optional<GpsNanos> Estimator::oldestBufferedImu() const {
@@ -101,7 +143,7 @@ OrRefusal<std::vector<FactorPtr>> Estimator::pseudorangeFactors(const Pseudorang
     const double elevation = obs.elevation != 0.0 ? obs.elevation : lookAngles(position, obs.sat_position).elevation;
     if (elevation < options_.gnss.min_elevation) { ++skipped_low; continue; }
     const double variance = pseudorangeVariance(elevation, obs.cn0, options_.gnss.pseudorange);
-    auto f = std::make_shared<PseudorangeFactor>(key, obs, variance);
+    auto f = std::make_shared<PseudorangeFactor>(key, obs, variance, antennaOffset());
     f->setLoss(mixture_ ? mixture_->lossFor(obs.system) : options_.gnss.pseudorange_loss);
     out.push_back(std::move(f));
   }
@@ -134,8 +176,9 @@ EpochResiduals Estimator::residualsAt(const VecX& state, const std::vector<Facto
 }
 
 Estimator::FirstState Estimator::firstState(const Vec3& position, const std::array<double, kNumSystems>* clocks,
-                                            const std::array<bool, kNumSystems>* present) const {
-  const int n = StateLayout::dimension(coupling());
+                                            const std::array<bool, kNumSystems>* present,
+                                            const AlignedStart* aligned) const {
+  const int n = stateDimension();
   const InitialUncertainty& u = options_.initial;
   FirstState f{VecX::Zero(n), VecX(n)};
   f.mean.segment<3>(StateLayout::kPosition) = position;
@@ -156,7 +199,25 @@ Estimator::FirstState Estimator::firstState(const Vec3& position, const std::arr
     }
     f.sigmas(StateLayout::kClockDrift) = u.clock_drift_sigma;
   }
+  if (aligned) {
+    const int a = StateLayout::attitudeIndex(coupling()), g = StateLayout::gyroBiasIndex(coupling());
+    f.mean.segment<3>(StateLayout::kPosition) = position - aligned->attitude * options_.imu.lever_arm;
+    f.mean.segment<3>(StateLayout::kVelocity) = aligned->velocity;
+    f.mean.segment<3>(a) = ins::logMap(aligned->attitude);
+    f.mean.segment<3>(g) = aligned->gyro_bias;
+    f.sigmas.segment<3>(a) = aligned->attitude_sigmas;
+    f.sigmas.segment<3>(g) = aligned->gyro_bias_sigmas;
+  }
   return f;
+}
+
+OrRefusal<AlignedStart> Estimator::alignAt(GpsNanos time, const Vec3& antenna, const Mat3& covariance) {
+  // The alignment compares distances travelled with the noise of the positions (per axis).
+  const double sigma = std::sqrt(std::max(0.0, covariance.trace() / 3));
+  auto start = alignment_->addPosition(time, antenna, sigma);
+  if (!start) return Refusal{RefusalCode::RejectedByModel, "strapdown INS not aligned yet: waiting for " +
+                                                               alignment_->waitingFor()};
+  return *start;
 }
 
 EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first) {
@@ -167,7 +228,7 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   if (!initialized_) {
     initializeState(key, time, first->mean, first->sigmas);
     initialized_ = true;
-  } else {
+  } else if (!strapdown()) {  // a strapdown backend predicts from strapdownIntervals() itself
     const ImuIncrement inc = integrateImu(imu_, last_epoch_time_, time, options_.imu);
     transition = makeProcessModel(coupling(), inc, newestState().segment<3>(StateLayout::kPosition), options_.process);
     result.used_imu = transition->used_imu;
@@ -182,6 +243,7 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   last_epoch_time_ = time;
   pruneImu(imuNeededFrom());
   result.time = time;
+  result.aligned = strapdown();
   result.residuals = residualsAt(result.newest.state, factors);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -195,6 +257,7 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
   if (const auto refusal = insertEpoch(time, factors, result))
     return refusedEpoch(time, true, "late epoch (older than the newest state) not used: " + refusal->reason);
   result.inserted = true;
+  result.aligned = strapdown();
   pruneImu(imuNeededFrom());
   for (const StateEstimate& s : result.window)
     if (s.key == time) result.residuals = residualsAt(s.state, factors);
@@ -216,7 +279,13 @@ EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
   if (!initialized_) {
     const auto spp = solveSpp(epoch, SppOptions{});
     if (!spp) return refused("waiting for a first single-point solution: " + spp.refusal().reason);
-    first = firstState(spp->position, &spp->clock_bias, &spp->system_present);
+    std::optional<AlignedStart> aligned;
+    if (strapdown()) {
+      auto start = alignAt(epoch.time, spp->position, spp->position_covariance);
+      if (!start) return refused(start.refusal().reason);
+      aligned = *start;
+    }
+    first = firstState(spp->position, &spp->clock_bias, &spp->system_present, aligned ? &*aligned : nullptr);
     position = spp->position;
   } else {
     position = newestState().segment<3>(StateLayout::kPosition);
@@ -242,11 +311,17 @@ EpochResult Estimator::addFix(const PositionFix& fix) {
   } else {
     return refused("fix has neither an HDOP nor a valid covariance");
   }
-  auto f = std::make_shared<PositionFixFactor>(fix.time, fix.position, cov);
+  auto f = std::make_shared<PositionFixFactor>(fix.time, fix.position, cov, antennaOffset());
   f->setLoss(options_.gnss.fix_loss);
   if (initialized_ && fix.time < last_epoch_time_) return processLate(fix.time, {f});
   std::optional<FirstState> first;
-  if (!initialized_) first = firstState(fix.position, nullptr, nullptr);
+  if (!initialized_ && strapdown()) {
+    auto start = alignAt(fix.time, fix.position, cov);
+    if (!start) return refused(start.refusal().reason);
+    first = firstState(fix.position, nullptr, nullptr, &*start);
+  } else if (!initialized_) {
+    first = firstState(fix.position, nullptr, nullptr, nullptr);
+  }
   return processMeasurements(fix.time, {f}, first ? &*first : nullptr);
 }
 

@@ -5,6 +5,8 @@
 // residuals; the EKF and FGO backends differ only in how they solve.
 // State keys are the states' GPS times in nanoseconds, so a late epoch can take its place between
 // two held states (the factor graph inserts it; the EKF, a filter, refuses it as late).
+// With imu.mechanisation strapdown the state is the strapdown INS's (core/state_layout.h): the
+// base aligns it (StrapdownAlignment) and refuses the epochs before; the backends predict it.
 #include <array>
 #include <limits>
 #include <memory>
@@ -16,7 +18,11 @@
 #include "solver/core/estimator_options.h"
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
+#include "solver/core/state_manifold.h"
 #include "solver/estimation/self_tuning_mixture.h"
+#include "solver/estimation/strapdown_alignment.h"
+#include "solver/factors/antenna_offset.h"
+#include "solver/ins/imu_interval.h"
 #include "solver/measurements.h"
 #include "solver/or_refusal.h"
 #include "solver/window.h"
@@ -73,6 +79,7 @@ struct EpochResult {
   int excluded = 0;                    // EKF: measurements the consistency check left out
   int rank_deficiency = 0;
   bool used_imu = false;
+  bool aligned = false;                // strapdown: the INS is aligned (it has a state); AHRS: always false
   double seconds = 0;                  // processing time of this epoch
 };
 
@@ -85,6 +92,9 @@ class Estimator {
   Coupling coupling() const { return couplingOf(kind_); }
   bool initialized() const { return initialized_; }
   const EstimatorOptions& options() const { return options_; }
+  // imu.mechanisation strapdown with the IMU in use: the state holds attitude and gyro bias.
+  bool strapdown() const { return alignment_.has_value(); }
+  int stateDimension() const;
 
   // IMU samples must come in time order; an out-of-order or non-finite sample is refused.
   std::optional<Refusal> addImu(const ImuSample& sample);
@@ -101,6 +111,10 @@ class Estimator {
   virtual std::optional<Window> window() const { return std::nullopt; }
   // Every state still held (FGO: the window; EKF: the current state), oldest first.
   virtual std::vector<StateEstimate> heldStates() const = 0;
+  // The real-time estimate carried forward to `time` by the motion model and the IMU buffered
+  // since the newest state, without a measurement: dead reckoning through a GNSS outage.
+  // nullopt before the first state, for a time not after the newest, and for the factor graph.
+  virtual std::optional<StateEstimate> predictedAt(GpsNanos) const { return std::nullopt; }
 
  protected:
   Estimator(EstimatorKind kind, const EstimatorOptions& options);
@@ -125,12 +139,23 @@ class Estimator {
   ProcessModel transitionBetween(GpsNanos t0, GpsNanos t1, const Vec3& anchor) const;
   // Time of the oldest buffered IMU sample (nullopt when none are buffered).
   std::optional<GpsNanos> oldestBufferedImu() const;
+  // Strapdown: the IMU intervals covering [t0, t1] from the buffered samples. When the newest
+  // sample is older than t1 by at most imu.max_gap_s it is held to t1 (an epoch may arrive just
+  // before the IMU sample at its time). Refused when the IMU does not cover the interval.
+  ins::ImuIntervals strapdownIntervals(GpsNanos t0, GpsNanos t1) const;
+  // How an update moves a state: strapdown states retract their attitude on SO(3).
+  StateManifold stateManifold() const;
   GpsNanos lastEpochTime() const { return last_epoch_time_; }
 
  private:
   struct FirstState { VecX mean; VecX sigmas; };
+  // `position` is the antenna's; a strapdown start places the IMU at the lever arm from it.
   FirstState firstState(const Vec3& position, const std::array<double, kNumSystems>* clocks,
-                        const std::array<bool, kNumSystems>* present) const;
+                        const std::array<bool, kNumSystems>* present, const AlignedStart* aligned) const;
+  // Strapdown before the first state: the alignment's start at this epoch, or the refusal.
+  OrRefusal<AlignedStart> alignAt(GpsNanos time, const Vec3& antenna, const Mat3& covariance);
+  // The lever arm for GNSS factors on a strapdown state (none when it is zero or in AHRS mode).
+  std::optional<AntennaOffset> antennaOffset() const;
   EpochResult processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first);
   EpochResult processLate(GpsNanos time, std::vector<FactorPtr> factors);
   // Refused when no observation is usable.
@@ -145,6 +170,7 @@ class Estimator {
   GpsNanos last_epoch_time_ = 0;
   std::vector<ImuSample> imu_;
   std::optional<SelfTuningMixture> mixture_;  // pseudorange_loss kind mixture
+  std::optional<StrapdownAlignment> alignment_;  // strapdown mode only
 };
 
 }  // namespace canyon

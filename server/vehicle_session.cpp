@@ -26,7 +26,9 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
 
 void VehicleSession::start(EstimatorKind kind) {
   Slot& s = slot(kind);
-  s.estimator = Estimator::create(kind, options_.estimator);
+  EstimatorOptions options = options_.estimator;
+  options.imu_noise = options_.estimator.imuNoiseFor(id_);  // imu.vehicle_noise: this vehicle's IMU
+  s.estimator = Estimator::create(kind, options);
   if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(*s.window);
 }
 

@@ -1,6 +1,7 @@
 // canyon-offline: runs the paper's four GNSS/INS integrations on a canonical log (no DDS) and
 // prints Table 2 (real-time and smoothed) and, on request, the FGO window sweep of Fig. 8. With
 // --record it also writes the run as a recording (docs/recording-format.md) for canyon-eval.
+// With --outages it runs the GNSS outage experiment instead (outage_report.h).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 #include <map>
 #include <optional>
 
+#include "clients/offline/outage_report.h"
 #include "solver/core/estimator_options.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/offline_run.h"
@@ -44,6 +46,15 @@ int main(int argc, char** argv) {
                "also print the time per update of each estimator: p50, p99, max and total, wall clock and CPU "
                "(docs/performance.md)");
   app.add_flag("--quiet-issues", quiet_issues, "do not list the log's rejected lines (the count is still printed)");
+  OutageExperiment outages;
+  app.add_option("--outages", outages.lengths_s,
+                 "instead of Table 2: withhold GNSS for outages of these lengths, s (e.g. 10,30,60), and print the "
+                 "2D error of each estimator's prediction at every outage's end")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  app.add_option("--outage-first", outages.first_s, "--outages: the first starts this long after the first GNSS, s")
+      ->capture_default_str();
+  app.add_option("--outage-spacing", outages.spacing_s, "--outages: starts this far apart, s")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   EstimatorOptions options;
@@ -114,6 +125,15 @@ int main(int argc, char** argv) {
   std::cerr << fmt::format("{}: {} records, {} rejected lines, {} warnings\n", log_path, log.records.size(), errors,
                            log.issues.size() - errors);
 
+  if (!outages.lengths_s.empty()) {
+    try {
+      std::cout << outageReport(log.records, options, run_options.estimators, outages);
+      return 0;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "canyon-offline: --outages: " << e.what() << "\n";
+      return 2;
+    }
+  }
   std::map<EstimatorKind, std::vector<double>> epoch_seconds;  // for the recording's latencies
   const OfflineRun run = runOffline(log.records, options, run_options,
                                     [&](EstimatorKind k, const EpochResult& r) { epoch_seconds[k].push_back(r.seconds); });

@@ -15,6 +15,7 @@
 #include "clients/adapters/imu_csv.h"
 #include "clients/adapters/rtklib_pos.h"
 #include "clients/adapters/rtklib_tag.h"
+#include "clients/adapters/track_fixes.h"
 #include "clients/adapters/ubx_record_decoder.h"
 #include "clients/ubx2log/byte_source.h"
 #include "clients/ubx2log/conversion_report.h"
@@ -47,11 +48,15 @@ struct Settings {
   int baud = 115200;
   long max_epochs = 0;
   std::size_t max_problems = 20;
+  TrackDegradation track;  // --fix-source track
+  double imu_yaw_deg = 0;  // the IMU's axes turned about z into the body frame (x forward, y left, z up)
 };
 
 UbxRecordDecoderOptions decoderOptions(const Settings& s) {
   UbxRecordDecoderOptions o;
-  o.fix_source = s.fix_source == "spp" ? FixSource::Spp : s.fix_source == "none" ? FixSource::None : FixSource::NavPvt;
+  o.fix_source = s.fix_source == "spp"      ? FixSource::Spp
+                 : s.fix_source == "navpvt" ? FixSource::NavPvt
+                                            : FixSource::None;  // none, or track (from --pos below)
   o.pseudoranges.elevation_mask = s.elevation_mask_deg * M_PI / 180.0;
   o.pseudoranges.apply_ionosphere = !s.no_iono;
   o.pseudoranges.apply_troposphere = !s.no_tropo;
@@ -162,8 +167,14 @@ int runFiles(const Settings& s, std::ostream& out) {
       return 1;
     }
     if (!s.quiet) std::cerr << reportImu(s.imu_path, imu->summary, tag_summary, s.max_problems);
-    for (const ImuSample& sample : imu->samples) records.emplace_back(sample);
-    provenance.push_back(fmt::format("IMU (no orientation) from {} with time tags {}", s.imu_path, tag_path));
+    const Mat3 to_body = Eigen::AngleAxisd(s.imu_yaw_deg * M_PI / 180, Vec3::UnitZ()).toRotationMatrix();
+    for (ImuSample sample : imu->samples) {
+      sample.specific_force = to_body * sample.specific_force;
+      sample.angular_rate = to_body * sample.angular_rate;
+      records.emplace_back(sample);
+    }
+    provenance.push_back(fmt::format("IMU (no orientation) from {} with time tags {}, axes turned {} deg about z",
+                                     s.imu_path, tag_path, s.imu_yaw_deg));
   }
   if (!s.pos_path.empty()) {
     RtklibPosOptions pos_options;
@@ -177,6 +188,16 @@ int runFiles(const Settings& s, std::ostream& out) {
     for (const GroundTruth& g : pos->points) records.emplace_back(g);
     provenance.push_back(fmt::format("TRUTH from {} (fixed = RTKLIB Q 1, height offset {} m)", s.pos_path,
                                      s.truth_height_offset));
+    if (s.fix_source == "track") {
+      const auto fixes = fixesFromTrack(pos->points, s.track);
+      if (!fixes) {
+        std::cerr << "canyon-ubx2log: --fix-source track: " << fixes.refusal().reason << "\n";
+        return 2;
+      }
+      for (const PositionFix& f : *fixes) records.emplace_back(f);
+      provenance.push_back(fmt::format("FIX from the TRUTH track: {} Hz, {} m of white noise per axis (seed {})",
+                                       s.track.rate_hz, s.track.noise_m, s.track.seed));
+    }
   }
   if (records.empty()) {
     std::cerr << "canyon-ubx2log: the inputs gave no records\n";
@@ -221,14 +242,23 @@ int main(int argc, char** argv) {
   app.add_option("--imu", s.imu_path, "raw IMU CSV: ax,ay,az [g], gx,gy,gz [deg/s], counter [ms]")->check(CLI::ExistingFile);
   app.add_option("--imu-tag", s.imu_tag_path, "RTKLIB time-tag file of the IMU CSV (default: <imu>.tag)")
       ->check(CLI::ExistingFile);
+  app.add_option("--imu-yaw", s.imu_yaw_deg,
+                 "turn the IMU's axes by this many degrees about its z axis into canyon's body frame (x forward, "
+                 "y left, z up); drive_0708's IMU has x backward and y right: 180")
+      ->capture_default_str();
   app.add_option("--pos", s.pos_path, "RTKLIB .pos solution to use as TRUTH")->check(CLI::ExistingFile);
   app.add_option("--truth-height-offset", s.truth_height_offset,
                  "metres added to the .pos heights (e.g. minus the geoid separation when they are above sea level)")
       ->capture_default_str();
   app.add_option("-o,--output", s.output_path, "canonical log to write (default: stdout)");
-  app.add_option("--fix-source", s.fix_source, "FIX records from: navpvt (receiver), spp (canyon's SPP), none")
-      ->check(CLI::IsMember({"navpvt", "spp", "none"}))
+  app.add_option("--fix-source", s.fix_source,
+                 "FIX records from: navpvt (receiver), spp (canyon's SPP), track (the --pos track, degraded), none")
+      ->check(CLI::IsMember({"navpvt", "spp", "track", "none"}))
       ->capture_default_str();
+  app.add_option("--track-rate", s.track.rate_hz, "--fix-source track: fixes per second")->capture_default_str();
+  app.add_option("--track-noise", s.track.noise_m, "--fix-source track: white noise per ECEF axis, m")
+      ->capture_default_str();
+  app.add_option("--track-seed", s.track.seed, "--fix-source track: seed of the noise")->capture_default_str();
   app.add_option("--elevation-mask", s.elevation_mask_deg, "leave out satellites below this elevation, deg")
       ->check(CLI::Range(0.0, 90.0))
       ->capture_default_str();
@@ -247,6 +277,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  if (s.fix_source == "track" && s.pos_path.empty()) {
+    std::cerr << "canyon-ubx2log: --fix-source track needs --pos (the track the fixes are made from)\n";
+    return 2;
+  }
   if (s.ubx_path.empty() && s.imu_path.empty() && s.pos_path.empty()) {
     std::cerr << "canyon-ubx2log: give at least one input (--ubx, --imu or --pos); see --help\n";
     return 2;

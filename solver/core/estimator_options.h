@@ -69,9 +69,11 @@ enum class LinearSolverKind { Cholesky, QR };
 // factorisation across epochs and update it (IncrementalSmoother, solver/incremental/).
 enum class SmootherBackend { Reference, Incremental };
 
-struct SmootherOptions {
+// How a smoother iterates and factorises: every smoother option but the window. A smoother keeps
+// these; its window lives in the Smoother base alone (Smoother::window(), setWindow()), because a
+// client changes it at runtime and a second stored copy would go stale.
+struct SmootherTuning {
   SmootherBackend backend = SmootherBackend::Incremental;
-  Window window = Window::batch();   // states older than newest - window leave (the start value)
   int max_iterations = 10;           // Gauss-Newton / LM iterations per epoch
   bool levenberg_marquardt = true;   // false: plain Gauss-Newton
   double initial_lambda = 1e-5;      // LM damping, relative to diag(H)
@@ -96,6 +98,10 @@ struct SmootherOptions {
   bool graduated_non_convexity = false;
   double gnc_initial_widening = 8.0;
   double gnc_step = 2.0;
+};
+
+struct SmootherOptions : SmootherTuning {
+  Window window = Window::batch();   // states older than newest - window leave (the start value)
 };
 
 struct EstimatorOptions {

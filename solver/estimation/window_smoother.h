@@ -70,7 +70,7 @@ class WindowSmoother final : public Smoother {
   // One step of graduated non-convexity: every widened loss narrows by gnc_step.
   void narrowWidenedLosses();
 
-  SmootherOptions options_;
+  SmootherTuning options_;  // the window is the Smoother base's
   double retention_s_;
   std::map<StateKey, Slot> states_;
   std::vector<FactorPtr> factors_;

@@ -152,7 +152,7 @@ class IncrementalSmoother final : public Smoother {
   double costOf(const std::vector<FactorId>& ids) const;
   void replaceRows(std::vector<std::pair<FactorId, LinearizedRows>>& replacements, SmootherSummary& summary);
 
-  SmootherOptions options_;
+  SmootherTuning options_;  // the window is the Smoother base's
   double retention_s_;
   std::map<StateKey, StateRecord> states_;
   std::unordered_map<FactorId, FactorRecord> factors_;

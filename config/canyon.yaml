@@ -49,6 +49,14 @@ ekf_consistency:              # EKF innovation chi-square test with RAIM-style e
   max_exclusions: 6           # measurements excluded per epoch at most, worst first
   min_remaining: 5            # never fewer measurements than this
 
+odometry:                     # vehicle odometry (docs/models.md, "Odometry")
+  enabled: true               # false: odometry samples are accepted and ignored
+  max_age_s: 0.2              # a speed older than this at an epoch is not used
+  max_gap_s: 0.5              # a longer stretch without samples drops that interval's yaw-rate factor
+  min_speed: 1.0              # m/s, below it the velocity direction is not used (no yaw-rate factor)
+  non_holonomic: false        # constrain the lateral (with an AHRS heading) and vertical velocity to the odometer's
+  non_holonomic_sigma: 0.1    # m/s
+
 imu:
   max_gap_s: 0.1              # a longer stretch without IMU samples falls back to constant velocity
   mechanisation: ahrs         # ahrs: each sample's attitude (the paper); strapdown: raw IMU, attitude and gyro bias as states

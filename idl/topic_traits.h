@@ -22,6 +22,7 @@ struct TopicTraits;  // defined below for every topic type; anything else does n
 CANYON_WIRE_TOPIC(canyon_v1_ImuSample, topics::kImu, QosProfile::Sensor)
 CANYON_WIRE_TOPIC(canyon_v1_PseudorangeEpoch, topics::kPseudorangeEpoch, QosProfile::Sensor)
 CANYON_WIRE_TOPIC(canyon_v1_PositionFix, topics::kPositionFix, QosProfile::Sensor)
+CANYON_WIRE_TOPIC(canyon_v1_OdometrySample, topics::kOdometry, QosProfile::Sensor)
 CANYON_WIRE_TOPIC(canyon_v1_Estimate, topics::kEstimate, QosProfile::Stream)
 CANYON_WIRE_TOPIC(canyon_v1_SmoothedWindow, topics::kSmoothedWindow, QosProfile::Snapshot)
 CANYON_WIRE_TOPIC(canyon_v1_FinalState, topics::kFinalState, QosProfile::Stream)

@@ -7,6 +7,7 @@ namespace canyon::topics {
 inline constexpr char kImu[] = "canyon_v1_imu";
 inline constexpr char kPseudorangeEpoch[] = "canyon_v1_pseudorange_epoch";
 inline constexpr char kPositionFix[] = "canyon_v1_position_fix";
+inline constexpr char kOdometry[] = "canyon_v1_odometry";
 
 // Outputs of the server.
 inline constexpr char kEstimate[] = "canyon_v1_estimate";

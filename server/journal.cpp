@@ -19,7 +19,7 @@ namespace canyon {
 namespace {
 
 // Row kinds (a new kind takes the next number; a number is never reused).
-enum RowKind : int { kImu = 0, kPseudoranges = 1, kFix = 2, kControl = 3, kPublished = 4 };
+enum RowKind : int { kImu = 0, kPseudoranges = 1, kFix = 2, kControl = 3, kPublished = 4, kOdometry = 5 };
 constexpr int kJournalFormat = 1;
 
 constexpr const char* kSchema = R"(
@@ -58,6 +58,7 @@ constexpr CommandName kCommands[] = {{ControlCommand::SetWindow, "set-window"},
 
 std::string journalBody(const AlignedSample& sample) {
   if (const auto* imu = std::get_if<SequencedImu>(&sample)) return recordText(imu->sample);
+  if (const auto* odometry = std::get_if<SequencedOdometry>(&sample)) return recordText(odometry->sample);
   return std::visit([](const auto& data) { return recordText(data); }, std::get<GnssEpoch>(sample).data);
 }
 
@@ -112,7 +113,7 @@ std::optional<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t
     if (auto order = controlFromJournal(body, why)) return JournalEntry{*order};
     return std::nullopt;
   }
-  if (kind != kImu && kind != kPseudoranges && kind != kFix) {
+  if (kind != kImu && kind != kPseudoranges && kind != kFix && kind != kOdometry) {
     why = fmt::format("unknown kind {}", kind);
     return std::nullopt;
   }
@@ -127,6 +128,8 @@ std::optional<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t
   }
   const LogRecord& r = log.records.front();
   if (kind == kImu && std::holds_alternative<ImuSample>(r)) return JournalEntry{SequencedImu{seq, std::get<ImuSample>(r)}};
+  if (kind == kOdometry && std::holds_alternative<OdometrySample>(r))
+    return JournalEntry{SequencedOdometry{seq, std::get<OdometrySample>(r)}};
   if (kind == kPseudoranges && std::holds_alternative<PseudorangeEpoch>(r))
     return JournalEntry{GnssEpoch{seq, std::get<PseudorangeEpoch>(r)}};
   if (kind == kFix && std::holds_alternative<PositionFix>(r)) return JournalEntry{GnssEpoch{seq, std::get<PositionFix>(r)}};
@@ -190,6 +193,10 @@ void Journal::insert(const std::string& vehicle, int kind, GpsNanos time, std::u
 void Journal::append(const std::string& vehicle, const AlignedSample& sample) {
   if (const auto* imu = std::get_if<SequencedImu>(&sample)) {
     insert(vehicle, kImu, imu->sample.time, imu->seq, journalBody(sample));
+    return;
+  }
+  if (const auto* odometry = std::get_if<SequencedOdometry>(&sample)) {
+    insert(vehicle, kOdometry, odometry->sample.time, odometry->seq, journalBody(sample));
     return;
   }
   const GnssEpoch& epoch = std::get<GnssEpoch>(sample);

@@ -2,8 +2,8 @@
 // Journal: what a vehicle's estimators were fed and told, in the order they were, so that a
 // restarted server (after a crash, kill -9 included) rebuilds every vehicle exactly as it was.
 //
-// What: each sample the time aligner released to the estimators (IMU, pseudorange epoch, position
-// fix, with the seq it carried), each state-changing control order (set-window, enable, disable,
+// What: each sample the time aligner released to the estimators (IMU, odometry, pseudorange epoch,
+// position fix, with the seq it carried), each state-changing control order (set-window, enable, disable,
 // reset), and after each step's outputs were published a "published" mark. Replaying the entries
 // in order through VehicleSession::replay gives, bit for bit, the estimators of the uninterrupted
 // run (the aligner's wall-clock decisions are already made: the journal holds their result).
@@ -38,7 +38,7 @@ namespace canyon {
 // The outputs of every entry up to this one were published.
 struct PublishedMark {};
 
-using JournalEntry = std::variant<SequencedImu, GnssEpoch, ControlOrder, PublishedMark>;
+using JournalEntry = std::variant<SequencedImu, GnssEpoch, ControlOrder, PublishedMark, SequencedOdometry>;
 
 struct JournalContents {
   std::vector<JournalEntry> entries;  // in the order they were written

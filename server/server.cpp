@@ -55,7 +55,7 @@ std::string defaultServerId() {
 struct Server::Vehicle {
   explicit Vehicle(const std::string& id, SessionOptions options) : session(id, std::move(options)) {}
   VehicleSession session;
-  TopicCounts imu, epochs, fixes;
+  TopicCounts imu, epochs, fixes, odometry;
   std::uint64_t estimate_seq = 0, window_seq = 0, final_seq = 0, residuals_seq = 0;
   std::uint64_t diagnostic_seq = 0, status_seq = 0, ack_seq = 0, reply_seq = 0;
 };
@@ -69,6 +69,7 @@ Server::Server(ServerOptions options)
       imu_reader_(participant_, qosFor(options_)),
       epoch_reader_(participant_, qosFor(options_)),
       fix_reader_(participant_, qosFor(options_)),
+      odometry_reader_(participant_, qosFor(options_)),
       control_reader_(participant_, qosFor(options_)),
       estimate_writer_(participant_, qosFor(options_)),
       window_writer_(participant_, qosFor(options_)),
@@ -85,7 +86,7 @@ Server::Server(ServerOptions options)
     rebuildFromJournal();
   }
   for (dds_entity_t reader : {imu_reader_.handle(), epoch_reader_.handle(), fix_reader_.handle(),
-                              control_reader_.handle()}) {
+                              odometry_reader_.handle(), control_reader_.handle()}) {
     conditions_.emplace_back(checkDds(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition"));
     waitset_.attach(conditions_.back().get());
   }
@@ -117,9 +118,10 @@ void Server::pump(bool flush) {
   const bool imu_drained = takeImu(now);
   const bool epochs_drained = takePseudoranges(now);
   const bool fixes_drained = takeFixes(now);
+  const bool odometry_drained = takeOdometry(now);
   // A hold may only expire once everything that arrived has been looked at: the IMU sample the
   // epoch waits for may be sitting in a reader.
-  stepVehicles(now, imu_drained && epochs_drained && fixes_drained, flush);
+  stepVehicles(now, imu_drained && epochs_drained && fixes_drained && odometry_drained, flush);
   takeControl();
   publishStatusIfDue(Clock::now(), false);
 }
@@ -262,11 +264,18 @@ bool Server::takeFixes(Clock::time_point now) {
                    });
 }
 
+bool Server::takeOdometry(Clock::time_point now) {
+  return takeInput(odometry_reader_, kImuBatch, topics::kOdometry, totals_.odometry_received, &Vehicle::odometry,
+                   std::nullopt, [now](VehicleSession& session, std::uint64_t seq, OdometrySample odometry) {
+                     return session.addOdometry(SequencedOdometry{seq, std::move(odometry)}, now);
+                   });
+}
+
 void Server::stepVehicles(Clock::time_point now, bool holds_may_expire, bool flush) {
   for (auto& [id, v] : vehicles_) {
     const SessionStep step = v->session.step(now, holds_may_expire, flush);
     commitJournal();
-    if (!step.epochs.empty() || !step.imu_rejections.empty()) {
+    if (!step.epochs.empty() || !step.imu_rejections.empty() || !step.odometry_rejections.empty()) {
       publish(*v, step);
       markPublished(*v);
     }
@@ -278,6 +287,11 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
   for (const RejectedImu& r : step.imu_rejections) {
     ++v.imu.rejected;
     diagnose(&v, topics::kImu, WireHeader{id, r.time, r.seq}, wire::diagnosticCode(r.refusal.code), r.refusal.reason);
+  }
+  for (const RejectedImu& r : step.odometry_rejections) {
+    ++v.odometry.rejected;
+    diagnose(&v, topics::kOdometry, WireHeader{id, r.time, r.seq}, wire::diagnosticCode(r.refusal.code),
+             r.refusal.reason);
   }
   for (const EpochOutcome& epoch : step.epochs) {
     const bool pseudoranges = epoch.source == GnssSource::Pseudoranges;
@@ -391,6 +405,7 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
     counts(status->imu, v->imu);
     counts(status->pseudorange_epoch, v->epochs);
     counts(status->position_fix, v->fixes);
+    counts(status->odometry, v->odometry);
     status_writer_.write(status);
   }
 }
@@ -403,12 +418,15 @@ void Server::shutdown() {
   // Whatever arrived before the stop: take until the readers are empty (bounded by the deadline).
   int passes = 0;
   while (Clock::now() < deadline) {
-    const std::uint64_t before = totals_.imu_received + totals_.epochs_received + totals_.fixes_received;
+    const auto received = [&] {
+      return totals_.imu_received + totals_.epochs_received + totals_.fixes_received + totals_.odometry_received;
+    };
+    const std::uint64_t before = received();
     const Clock::time_point now = Clock::now();
-    const bool drained = takeImu(now) & takePseudoranges(now) & takeFixes(now);
+    const bool drained = takeImu(now) & takePseudoranges(now) & takeFixes(now) & takeOdometry(now);
     stepVehicles(now, drained, false);
     ++passes;
-    if (drained && before == totals_.imu_received + totals_.epochs_received + totals_.fixes_received) break;
+    if (drained && before == received()) break;
   }
   stepVehicles(Clock::now(), true, true);  // epochs still waiting for IMU: process them now
   takeControl();
@@ -435,9 +453,11 @@ void Server::shutdown() {
   acked &= diagnostic_writer_.waitForAcks(remaining());
   acked &= status_writer_.waitForAcks(remaining());
   acked &= reply_writer_.waitForAcks(remaining());
-  spdlog::info("stopped after {} drain passes: {} IMU samples, {} pseudorange epochs, {} fixes received; {} epochs "
+  spdlog::info("stopped after {} drain passes: {} IMU samples, {} pseudorange epochs, {} fixes, {} odometry samples "
+               "received; {} epochs "
                "processed, {} samples rejected, {} lost; {} final states of open windows published; outputs {}acknowledged",
-               passes, totals_.imu_received, totals_.epochs_received, totals_.fixes_received, totals_.epochs_processed,
+               passes, totals_.imu_received, totals_.epochs_received, totals_.fixes_received, totals_.odometry_received,
+               totals_.epochs_processed,
                totals_.rejected, totals_.lost, final_states, acked ? "" : "NOT all ");
 }
 

@@ -32,6 +32,7 @@ struct ServerTotals {
   std::uint64_t imu_received = 0;
   std::uint64_t epochs_received = 0;   // pseudorange epochs
   std::uint64_t fixes_received = 0;
+  std::uint64_t odometry_received = 0;
   std::uint64_t rejected = 0;          // input samples a Diagnostic was published for
   std::uint64_t lost = 0;              // gaps in input seq
   std::uint64_t epochs_processed = 0;  // GNSS epochs acknowledged
@@ -65,6 +66,7 @@ class Server {
   bool takeImu(Clock::time_point now);          // true when the reader had nothing more
   bool takePseudoranges(Clock::time_point now);
   bool takeFixes(Clock::time_point now);
+  bool takeOdometry(Clock::time_point now);
   void takeControl();
   void stepVehicles(Clock::time_point now, bool holds_may_expire, bool flush);
   void publishStatusIfDue(Clock::time_point now, bool force);
@@ -100,6 +102,7 @@ class Server {
   Reader<canyon_v1_ImuSample> imu_reader_;
   Reader<canyon_v1_PseudorangeEpoch> epoch_reader_;
   Reader<canyon_v1_PositionFix> fix_reader_;
+  Reader<canyon_v1_OdometrySample> odometry_reader_;
   Reader<canyon_v1_ControlRequest> control_reader_;
   Writer<canyon_v1_Estimate> estimate_writer_;
   Writer<canyon_v1_SmoothedWindow> window_writer_;

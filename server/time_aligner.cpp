@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 
 
 namespace canyon {
@@ -18,21 +19,34 @@ WallClock::duration toDuration(double seconds) {
 
 TimeAligner::TimeAligner(AlignmentOptions options) : options_(options) {}
 
-std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
+template <class Held>
+std::optional<Refusal> TimeAligner::hold(const char* what, const Held& sample, const std::optional<GpsNanos>& last_released,
+                                         std::map<GpsNanos, Held>& held, WallClock::time_point now) {
   if (!first_seen_) first_seen_ = now;
-  const GpsNanos t = imu.sample.time;
-  if ((last_released_imu_ && t == *last_released_imu_) || imu_.count(t)) {
+  const GpsNanos t = sample.sample.time;
+  if ((last_released && t == *last_released) || held.count(t)) {
     return Refusal{RefusalCode::Duplicate,
-                   fmt::format("IMU sample at {:.3f} s has the time of one already received", toSeconds(t))};
+                   fmt::format("{} sample at {:.3f} s has the time of one already received", what, toSeconds(t))};
   }
   if (processed_until_ && t <= *processed_until_) {
     return Refusal{RefusalCode::OutOfOrder,
-                   fmt::format("IMU sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
+                   fmt::format("{} sample at {:.3f} s is not after {:.3f} s, up to which this vehicle's data "
                                "was already processed (it came too late to be sorted in)",
-                               toSeconds(t), toSeconds(*processed_until_))};
+                               what, toSeconds(t), toSeconds(*processed_until_))};
   }
-  imu_.emplace(t, imu);
-  noteImuTime(t);
+  held.emplace(t, sample);
+  return std::nullopt;
+}
+
+std::optional<Refusal> TimeAligner::addOdometry(const SequencedOdometry& odometry, WallClock::time_point now) {
+  if (auto refused = hold("odometry", odometry, last_released_odometry_, odometry_, now)) return refused;
+  noteOdometryTime(odometry.sample.time);
+  return std::nullopt;
+}
+
+std::optional<Refusal> TimeAligner::addImu(const SequencedImu& imu, WallClock::time_point now) {
+  if (auto refused = hold("IMU", imu, last_released_imu_, imu_, now)) return refused;
+  noteImuTime(imu.sample.time);
   last_imu_arrival_ = now;
   return std::nullopt;
 }
@@ -41,6 +55,10 @@ void TimeAligner::noteImuTime(GpsNanos t) {
   if (newest_imu_ && t <= *newest_imu_) return;
   if (newest_imu_) imu_interval_ = t - *newest_imu_;
   newest_imu_ = t;
+}
+
+void TimeAligner::noteOdometryTime(GpsNanos t) {
+  if (!newest_odometry_ || t > *newest_odometry_) newest_odometry_ = t;
 }
 
 std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
@@ -61,9 +79,12 @@ std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_po
 bool TimeAligner::ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const {
   const GpsNanos t = p.epoch.time();
   if (processed_until_ && t <= *processed_until_) return true;  // its IMU is all out already
-  // The IMU stream has passed it by more than the reorder window, so samples at or before t that
-  // were merely swapped in transit have arrived too.
-  if (newest_imu_ && *newest_imu_ > t + fromSeconds(options_.reorder_window_s)) return true;
+  // Every sample stream the vehicle sends (IMU, odometry) has passed it by more than the reorder
+  // window, so samples at or before t that were merely swapped in transit have arrived too.
+  const auto passed = [&](const std::optional<GpsNanos>& newest) {
+    return !newest || *newest > t + fromSeconds(options_.reorder_window_s);
+  };
+  if ((newest_imu_ || newest_odometry_) && passed(newest_imu_) && passed(newest_odometry_)) return true;
   if (!holds_may_expire) return false;
   const auto hold = toDuration(options_.imu_hold_s);
   if (now - p.arrival >= hold) return true;                     // waited long enough
@@ -82,11 +103,22 @@ bool TimeAligner::imuKeepsUp() const {
 }
 
 void TimeAligner::releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out) {
-  while (!imu_.empty() && imu_.begin()->first <= t) {
-    const GpsNanos time = imu_.begin()->first;
-    out.emplace_back(std::move(imu_.begin()->second));
-    imu_.erase(imu_.begin());
-    last_released_imu_ = time;
+  for (;;) {
+    const bool imu = !imu_.empty() && imu_.begin()->first <= t;
+    const bool odometry = !odometry_.empty() && odometry_.begin()->first <= t;
+    if (!imu && !odometry) break;
+    GpsNanos time;
+    if (imu && (!odometry || imu_.begin()->first <= odometry_.begin()->first)) {
+      time = imu_.begin()->first;
+      out.emplace_back(std::move(imu_.begin()->second));
+      imu_.erase(imu_.begin());
+      last_released_imu_ = time;
+    } else {
+      time = odometry_.begin()->first;
+      out.emplace_back(std::move(odometry_.begin()->second));
+      odometry_.erase(odometry_.begin());
+      last_released_odometry_ = time;
+    }
     if (!processed_until_ || time > *processed_until_) processed_until_ = time;
   }
 }
@@ -106,17 +138,21 @@ void TimeAligner::release(WallClock::time_point now, bool holds_may_expire, bool
     pending_.erase(it);
   }
   if (flush) {
-    if (!imu_.empty()) releaseImuUpTo(imu_.rbegin()->first, out);
+    releaseImuUpTo(std::numeric_limits<GpsNanos>::max(), out);
     return;
   }
-  if (newest_imu_ && !imu_.empty()) {
-    // Out of the reorder buffer once reorder_window_s older than the newest sample; never past
-    // an epoch still waiting (the samples after it must follow it).
-    GpsNanos limit = *newest_imu_ - fromSeconds(options_.reorder_window_s);
+  if ((newest_imu_ && !imu_.empty()) || (newest_odometry_ && !odometry_.empty())) {
+    // Out of the reorder buffer once reorder_window_s older than the newest sample of every
+    // stream the vehicle sends; never past an epoch still waiting (the samples after it must
+    // follow it).
+    GpsNanos limit = std::numeric_limits<GpsNanos>::max();
+    if (newest_imu_) limit = std::min(limit, *newest_imu_ - fromSeconds(options_.reorder_window_s));
+    if (newest_odometry_) limit = std::min(limit, *newest_odometry_ - fromSeconds(options_.reorder_window_s));
     if (!pending_.empty()) limit = std::min(limit, pending_.begin()->first);
     releaseImuUpTo(limit, out);
   }
   while (imu_.size() > options_.max_buffered_imu) releaseImuUpTo(imu_.begin()->first, out);
+  while (odometry_.size() > options_.max_buffered_imu) releaseImuUpTo(odometry_.begin()->first, out);
 }
 
 std::optional<WallClock::time_point> TimeAligner::nextHoldExpiry() const {
@@ -145,6 +181,13 @@ void TimeAligner::noteReplayed(const AlignedSample& sample) {
     noteImuTime(t);
     return;
   }
+  if (const auto* odometry = std::get_if<SequencedOdometry>(&sample)) {
+    const GpsNanos t = odometry->sample.time;
+    last_released_odometry_ = t;
+    if (!processed_until_ || t > *processed_until_) processed_until_ = t;
+    noteOdometryTime(t);
+    return;
+  }
   const GnssEpoch& epoch = std::get<GnssEpoch>(sample);
   const GpsNanos t = epoch.time();
   if (!processed_until_ || t > *processed_until_) processed_until_ = t;
@@ -159,6 +202,9 @@ void TimeAligner::reset() {
   newest_imu_.reset();
   imu_interval_ = 0;
   newest_released_epoch_.reset();
+  odometry_.clear();
+  last_released_odometry_.reset();
+  newest_odometry_.reset();
   first_seen_.reset();
   last_imu_arrival_.reset();
   pending_.clear();

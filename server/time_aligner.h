@@ -1,7 +1,8 @@
 #pragma once
-// TimeAligner: puts the IMU and GNSS samples of one vehicle, as they arrive over DDS (two topics,
-// no order between them, a few samples swapped now and then), into the order the estimators and
-// the offline runner use: every IMU sample at or before t, then the GNSS epoch at t.
+// TimeAligner: puts the IMU, odometry and GNSS samples of one vehicle, as they arrive over DDS
+// (separate topics, no order between them, a few samples swapped now and then), into the order the
+// estimators and the offline runner use: every IMU and odometry sample at or before t (in time
+// order, IMU first at equal times), then the GNSS epoch at t.
 //
 //  - IMU samples wait in a small reorder buffer (reorder_window_s of data time) and leave it in
 //    time order. A sample at or before what already left (or before an epoch already processed)
@@ -14,6 +15,9 @@
 //    quiet is a pause of the whole stream, whose IMU may be taken just after the next epoch, so
 //    that epoch waits its own hold. The IMU at or before t leaves just before it. An epoch older
 //    than the IMU already processed leaves at once: the estimators treat it as late.
+//  - Odometry samples are held and refused by the same rules as IMU samples. A vehicle that sends
+//    odometry has an epoch wait for its odometry to pass t too (as for the IMU), so the epoch
+//    gets the speed and yaw rate up to its time.
 //  - The same (source, time) twice is refused as a duplicate.
 // Wall time is passed in, so behaviour is deterministic under test.
 #include <chrono>
@@ -38,7 +42,12 @@ struct SequencedImu {
   ImuSample sample;
 };
 
-using AlignedSample = std::variant<SequencedImu, GnssEpoch>;
+struct SequencedOdometry {
+  std::uint64_t seq = 0;
+  OdometrySample sample;
+};
+
+using AlignedSample = std::variant<SequencedImu, GnssEpoch, SequencedOdometry>;
 
 class TimeAligner {
  public:
@@ -47,6 +56,7 @@ class TimeAligner {
   // nullopt when accepted (held until it can be released), else why not.
   std::optional<Refusal> addImu(const SequencedImu& imu, WallClock::time_point now);
   std::optional<Refusal> addEpoch(GnssEpoch epoch, WallClock::time_point now);
+  std::optional<Refusal> addOdometry(const SequencedOdometry& odometry, WallClock::time_point now);
 
   // Appends what may go to the estimators now, in processing order. `holds_may_expire`: the
   // caller has taken everything its readers had, so an epoch still waiting for IMU after
@@ -57,6 +67,7 @@ class TimeAligner {
   std::optional<WallClock::time_point> nextHoldExpiry() const;
   std::size_t pendingEpochs() const { return pending_.size(); }
   std::size_t bufferedImu() const { return imu_.size(); }
+  std::size_t bufferedOdometry() const { return odometry_.size(); }
   // Forgets everything (buffers, clocks, what was released): a reset vehicle starts over.
   void reset();
   // A sample released before a restart (rebuilt from the journal): counts as released, so that
@@ -71,7 +82,13 @@ class TimeAligner {
   bool ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const;
   bool imuKeepsUp() const;  // the IMU reached the newest released epoch: it is coming, not gone
   void noteImuTime(GpsNanos t);  // an IMU sample at t arrived or was replayed: newest time, interval
+  void noteOdometryTime(GpsNanos t);  // an odometry sample at t arrived or was replayed
+  // Releases the held IMU and odometry at or before t, merged in time order.
   void releaseImuUpTo(GpsNanos t, std::vector<AlignedSample>& out);
+  // Holds a sample of an IMU or odometry stream, or says why not (duplicate, too late).
+  template <class Held>
+  std::optional<Refusal> hold(const char* what, const Held& sample, const std::optional<GpsNanos>& last_released,
+                              std::map<GpsNanos, Held>& held, WallClock::time_point now);
   void rememberReleased(GnssSource source, GpsNanos t);
   bool recentlyReleased(GnssSource source, GpsNanos t) const;
 
@@ -82,6 +99,9 @@ class TimeAligner {
   std::optional<GpsNanos> newest_imu_;             // newest IMU time received
   GpsNanos imu_interval_ = 0;                      // between the two newest IMU times received
   std::optional<GpsNanos> newest_released_epoch_;
+  std::map<GpsNanos, SequencedOdometry> odometry_; // held odometry, by time
+  std::optional<GpsNanos> last_released_odometry_;
+  std::optional<GpsNanos> newest_odometry_;
   std::optional<WallClock::time_point> first_seen_;
   std::optional<WallClock::time_point> last_imu_arrival_;
   std::multimap<GpsNanos, Pending> pending_;       // GNSS epochs by time (arrival order at ties)

@@ -56,6 +56,10 @@ std::optional<Refusal> VehicleSession::addImu(const SequencedImu& imu, WallClock
   return aligner_.addImu(imu, now);
 }
 
+std::optional<Refusal> VehicleSession::addOdometry(const SequencedOdometry& odometry, WallClock::time_point now) {
+  return aligner_.addOdometry(odometry, now);
+}
+
 std::optional<Refusal> VehicleSession::addEpoch(GnssEpoch epoch, WallClock::time_point now) {
   return aligner_.addEpoch(std::move(epoch), now);
 }
@@ -68,6 +72,8 @@ SessionStep VehicleSession::step(WallClock::time_point now, bool holds_may_expir
     if (journal_) journal_->append(id_, item);
     if (const auto* imu = std::get_if<SequencedImu>(&item)) {
       feedImu(*imu, step);
+    } else if (const auto* odometry = std::get_if<SequencedOdometry>(&item)) {
+      feedOdometry(*odometry, step);
     } else {
       feedEpoch(std::get<GnssEpoch>(item), step);
     }
@@ -80,6 +86,9 @@ SessionStep VehicleSession::replay(const JournalEntry& entry) {
   if (const auto* imu = std::get_if<SequencedImu>(&entry)) {
     aligner_.noteReplayed(*imu);
     feedImu(*imu, step);
+  } else if (const auto* odometry = std::get_if<SequencedOdometry>(&entry)) {
+    aligner_.noteReplayed(*odometry);
+    feedOdometry(*odometry, step);
   } else if (const auto* epoch = std::get_if<GnssEpoch>(&entry)) {
     aligner_.noteReplayed(*epoch);
     feedEpoch(*epoch, step);
@@ -89,16 +98,29 @@ SessionStep VehicleSession::replay(const JournalEntry& entry) {
   return step;
 }
 
-void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
+template <class Add>
+std::optional<std::string> VehicleSession::feedAll(Add add) {
   std::optional<std::string> refused;
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     if (!s.estimator) continue;
-    const auto refusal = s.estimator->addImu(imu.sample);
+    const std::optional<Refusal> refusal = add(*s.estimator);
     if (refusal && !refused) refused = fmt::format("{}: {}", estimatorName(kind), refusal->reason);
   }
+  return refused;
+}
+
+void VehicleSession::feedImu(const SequencedImu& imu, SessionStep& step) {
+  const auto refused = feedAll([&](Estimator& e) { return e.addImu(imu.sample); });
   if (refused) {
     step.imu_rejections.push_back({imu.seq, imu.sample.time, {RefusalCode::RejectedByModel, *refused}});
+  }
+}
+
+void VehicleSession::feedOdometry(const SequencedOdometry& odometry, SessionStep& step) {
+  const auto refused = feedAll([&](Estimator& e) { return e.addOdometry(odometry.sample); });
+  if (refused) {
+    step.odometry_rejections.push_back({odometry.seq, odometry.sample.time, {RefusalCode::RejectedByModel, *refused}});
   }
 }
 

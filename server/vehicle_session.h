@@ -1,6 +1,6 @@
 #pragma once
 // VehicleSession: everything the server keeps for one vehicle id: the time aligner and one
-// estimator per enabled kind, all fed the same aligned stream (IMU to all, pseudorange epochs to
+// estimator per enabled kind, all fed the same aligned stream (IMU and odometry to all, pseudorange epochs to
 // the tightly coupled, fixes to the loosely coupled ones) in exactly the order the offline runner
 // feeds them, so that their results are the offline runner's. Control orders (window, enable,
 // disable, reset) apply between epochs, so a change takes effect before the next one.
@@ -55,6 +55,7 @@ struct RejectedImu {
 struct SessionStep {
   std::vector<EpochOutcome> epochs;
   std::vector<RejectedImu> imu_rejections;  // refused by the estimators (after the aligner took them)
+  std::vector<RejectedImu> odometry_rejections;  // the same for odometry samples
 };
 
 // The states a factor graph still held when it stopped (shutdown, disable, reset): their values
@@ -85,6 +86,7 @@ class VehicleSession {
 
   std::optional<Refusal> addImu(const SequencedImu& imu, WallClock::time_point now);
   std::optional<Refusal> addEpoch(GnssEpoch epoch, WallClock::time_point now);
+  std::optional<Refusal> addOdometry(const SequencedOdometry& odometry, WallClock::time_point now);
   // Feeds the estimators what the aligner releases (see TimeAligner::release).
   SessionStep step(WallClock::time_point now, bool holds_may_expire, bool flush);
 
@@ -127,6 +129,10 @@ class VehicleSession {
   void retire(EstimatorKind kind);  // keeps a factor graph's held states in retired_
   void feedImu(const SequencedImu& imu, SessionStep& step);
   void feedEpoch(const GnssEpoch& epoch, SessionStep& step);
+  void feedOdometry(const SequencedOdometry& odometry, SessionStep& step);
+  // Hands a sample to every running estimator; the first refusal, named by its estimator.
+  template <class Add>
+  std::optional<std::string> feedAll(Add add);
   ControlOutcome describe(std::optional<EstimatorKind> kind) const;
 
   std::string id_;

@@ -56,6 +56,19 @@ struct PositionFix {
   int num_satellites = 0;
 };
 
+// One vehicle odometry sample (wheel speed and a yaw-rate gyro, or the vehicle bus). Forward is
+// the vehicle's x axis; yaw rate turns about its up axis, positive to the left (counter-clockwise
+// seen from above). body_velocity, when present, is the whole velocity in the vehicle frame
+// (x forward, y left, z up), e.g. from a multi-wheel odometer.
+struct OdometrySample {
+  GpsNanos time = 0;
+  double speed = 0;              // m/s, forward (negative when reversing)
+  double yaw_rate = 0;           // rad/s
+  double speed_variance = 0;     // (m/s)^2, > 0
+  double yaw_rate_variance = 0;  // (rad/s)^2, > 0
+  std::optional<Vec3> body_velocity;  // m/s, vehicle frame
+};
+
 // Reference trajectory point (from a simulator or an RTK/INS reference).
 struct GroundTruth {
   GpsNanos time = 0;

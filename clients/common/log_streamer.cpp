@@ -72,6 +72,7 @@ LogStreamer::LogStreamer(const Participant& participant, const QosOptions& qos, 
       imu_writer_(participant, qos),
       epoch_writer_(participant, qos),
       fix_writer_(participant, qos),
+      odometry_writer_(participant, qos),
       ack_reader_(participant, qos),
       acks_(options_.vehicle_id) {
   if (options_.vehicle_id.empty() || options_.vehicle_id.size() > 32)
@@ -200,6 +201,15 @@ StreamReport LogStreamer::streamFrom(const std::function<const LogRecord*()>& ne
         takeAcks(std::chrono::nanoseconds(0));
         imu_since_poll = 0;
       }
+    } else if (const auto* odometry = std::get_if<OdometrySample>(&record)) {
+      if (!odometry_matched_ && !(odometry_matched_ = odometry_writer_.waitForMatch(options_.match_timeout))) {
+        report.error = "no reader of the odometry topic appeared within " +
+                       std::to_string(options_.match_timeout.count()) + " ms (a server without odometry input?)";
+        break;
+      }
+      if (!writeWithRetry(odometry_writer_, toWire(*odometry, options_.vehicle_id, odometry_seq_), report)) break;
+      ++odometry_seq_;
+      ++report.odometry_sent;
     } else if (const auto* epoch = std::get_if<PseudorangeEpoch>(&record)) {
       if (!writeWithRetry(epoch_writer_, toWire(*epoch, options_.vehicle_id, epoch_seq_), report)) break;
       acks_.sent(canyon_v1_SOURCE_PSEUDORANGE_EPOCH, epoch_seq_++, epoch->time);
@@ -227,6 +237,7 @@ StreamReport LogStreamer::streamFrom(const std::function<const LogRecord*()>& ne
   imu_writer_.waitForAcks(options_.ack_timeout);
   epoch_writer_.waitForAcks(options_.ack_timeout);
   fix_writer_.waitForAcks(options_.ack_timeout);
+  odometry_writer_.waitForAcks(options_.ack_timeout);
   report.acknowledged = acks_.acknowledgedCount();
   report.unused = acks_.unusedCount();
   report.wall_seconds = secondsSince(start);

@@ -1,6 +1,6 @@
 #pragma once
 // LogStreamer: publishes the records of a canonical log (IMU samples, pseudorange epochs, position
-// fixes; ground truth is not sent) as one vehicle, in log order, on the server's input topics.
+// fixes, odometry samples; ground truth is not sent) as one vehicle, in log order, on the server's input topics.
 // Pacing:
 //   FlowControlled     as fast as the server takes it: at most max_in_flight GNSS samples are
 //                      sent and not yet acknowledged (EpochAck); nothing is ever dropped.
@@ -47,6 +47,7 @@ struct StreamReport {
   std::uint64_t imu_sent = 0;
   std::uint64_t pseudorange_epochs_sent = 0;
   std::uint64_t fixes_sent = 0;
+  std::uint64_t odometry_sent = 0;
   std::uint64_t acknowledged = 0;
   std::uint64_t unused = 0;           // acknowledged, but rejected or used by no estimator
   std::uint64_t write_retries = 0;    // writes repeated after the server's reader was full
@@ -107,9 +108,13 @@ class LogStreamer {
   Writer<canyon_v1_ImuSample> imu_writer_;
   Writer<canyon_v1_PseudorangeEpoch> epoch_writer_;
   Writer<canyon_v1_PositionFix> fix_writer_;
+  // Matched only when the first odometry sample goes out: a log without odometry does not need a
+  // server that reads it.
+  Writer<canyon_v1_OdometrySample> odometry_writer_;
+  bool odometry_matched_ = false;
   Reader<canyon_v1_EpochAck> ack_reader_;
   AckTracker acks_;
-  std::uint64_t imu_seq_ = 0, epoch_seq_ = 0, fix_seq_ = 0;
+  std::uint64_t imu_seq_ = 0, epoch_seq_ = 0, fix_seq_ = 0, odometry_seq_ = 0;
 };
 
 }  // namespace canyon

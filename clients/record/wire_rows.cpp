@@ -121,7 +121,7 @@ std::vector<RecordedStatus> statusRows(const canyon_v1_Status& s) {
     row.received_imu = s.imu.received;
     row.received_gnss = s.pseudorange_epoch.received;
     row.received_fix = s.position_fix.received;
-    row.rejected = s.imu.rejected + s.pseudorange_epoch.rejected + s.position_fix.rejected;
+    row.rejected = s.imu.rejected + s.pseudorange_epoch.rejected + s.position_fix.rejected + s.odometry.rejected;
     row.latency_p50_us = e.latency_p50_us;
     row.latency_p99_us = e.latency_p99_us;
     row.memory_bytes = s.memory_bytes;

@@ -79,9 +79,10 @@ std::optional<std::size_t> resumeEpoch(const canyon::Participant& participant, c
 // Prints the streaming summary; returns the exit code it means.
 int finish(const canyon::StreamReport& report) {
   std::cerr << fmt::format(
-      "canyon-replay: sent {} IMU samples, {} pseudorange epochs, {} fixes in {:.2f} s ({:.1f} s of data); "
+      "canyon-replay: sent {} IMU samples, {} pseudorange epochs, {} fixes, {} odometry samples in {:.2f} s ({:.1f} s "
+      "of data); "
       "{} acknowledged ({} not used by the server), {} writes retried\n",
-      report.imu_sent, report.pseudorange_epochs_sent, report.fixes_sent, report.wall_seconds, report.data_seconds,
+      report.imu_sent, report.pseudorange_epochs_sent, report.fixes_sent, report.odometry_sent, report.wall_seconds, report.data_seconds,
       report.acknowledged, report.unused, report.write_retries);
   if (report.interrupted) {
     std::cerr << "canyon-replay: interrupted\n";
@@ -135,7 +136,7 @@ int streamLive(const std::string& path, const canyon::StreamOptions& options, in
         &g_stop);
     for (; issues_shown < reader.issues().size(); ++issues_shown) std::cerr << describe(reader.issues()[issues_shown]) << "\n";
     const int code = finish(report);
-    if (code == 0 && report.imu_sent + report.pseudorange_epochs_sent + report.fixes_sent == 0) {
+    if (code == 0 && report.imu_sent + report.pseudorange_epochs_sent + report.fixes_sent + report.odometry_sent == 0) {
       std::cerr << "canyon-replay: the input held no record to send\n";
       return kExitBadLog;
     }

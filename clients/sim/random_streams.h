@@ -7,7 +7,7 @@
 
 namespace canyon::sim {
 
-enum class RandomStream : std::uint32_t { Drive = 1, City, SatelliteClocks, ReceiverClock, Signals, Imu, ImuScaleFactor };
+enum class RandomStream : std::uint32_t { Drive = 1, City, SatelliteClocks, ReceiverClock, Signals, Imu, Odometry, ImuScaleFactor };
 
 inline std::mt19937_64 makeStream(std::uint64_t seed, RandomStream stream) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),

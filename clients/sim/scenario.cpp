@@ -207,6 +207,23 @@ void validateImu(const ScenarioOptions& o) {
   }
 }
 
+void validateOdometry(const ScenarioOptions& o) {
+  const WheelOdometryOptions& w = o.odometry;
+  requireRange("odometry.rate_hz", w.rate_hz, 1, 1000);
+  requireRange("odometry.speed_scale_error", w.speed_scale_error, -0.5, 0.5);
+  requireRange("odometry.speed_bias_mps", w.speed_bias_mps, -10, 10);
+  requireRange("odometry.speed_noise_mps", w.speed_noise_mps, 0, 10);
+  requireRange("odometry.speed_quantum_mps", w.speed_quantum_mps, 0, 10);
+  requireRange("odometry.yaw_rate_bias_dps", w.yaw_rate_bias_dps, -90, 90);
+  requireRange("odometry.yaw_rate_noise_dps", w.yaw_rate_noise_dps, 0, 90);
+  requireRange("odometry.yaw_rate_quantum_dps", w.yaw_rate_quantum_dps, 0, 90);
+  // The log states a positive variance; white noise or the quantisation must give one.
+  if (w.speed_noise_mps == 0 && w.speed_quantum_mps == 0)
+    reject("odometry.speed_noise_mps", 0, "and odometry.speed_quantum_mps cannot both be 0 (no stated variance)");
+  if (w.yaw_rate_noise_dps == 0 && w.yaw_rate_quantum_dps == 0)
+    reject("odometry.yaw_rate_noise_dps", 0, "and odometry.yaw_rate_quantum_dps cannot both be 0 (no stated variance)");
+}
+
 }  // namespace
 
 void validateScenario(const ScenarioOptions& options) {
@@ -222,6 +239,7 @@ void validateScenario(const ScenarioOptions& options) {
   validateCitySize(options);
   validateSky(options);
   validateImu(options);
+  validateOdometry(options);
 }
 
 }  // namespace canyon

@@ -119,6 +119,20 @@ struct ImuOptions {
   double attitude_correlation_s = 60;
 };
 
+// Wheel odometry (wheel-speed sensors and a yaw-rate gyro on the vehicle bus). Off in the bundled
+// scenario so that its documented GNSS/IMU figures stay as they are; --set odometry.enabled=true.
+struct WheelOdometryOptions {
+  bool enabled = false;
+  double rate_hz = 10;
+  double speed_scale_error = 0.01;      // constant fractional scale-factor error (tyre radius)
+  double speed_bias_mps = 0.02;         // constant offset
+  double speed_noise_mps = 0.05;        // white, per sample
+  double speed_quantum_mps = 0.01;      // resolution of the reported speed
+  double yaw_rate_bias_dps = 0.05;      // constant gyro offset
+  double yaw_rate_noise_dps = 0.1;      // white, per sample
+  double yaw_rate_quantum_dps = 0.01;   // resolution of the reported yaw rate
+};
+
 struct ScenarioOptions {
   std::uint64_t seed = 1;                // everything random comes from std::mt19937_64 streams of it
   double origin_latitude_deg = 22.3;     // start of the drive (Hong Kong)
@@ -137,6 +151,7 @@ struct ScenarioOptions {
   SignalOptions signal;
   ReceiverClockOptions clock;
   ImuOptions imu;
+  WheelOdometryOptions odometry;
 };
 
 // Throws std::runtime_error naming the first offending key ("drive.duration_s: ...") and why.

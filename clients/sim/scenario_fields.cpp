@@ -63,6 +63,7 @@ std::vector<ScenarioField> scenarioFields(ScenarioOptions& o) {
   auto& s = o.signal;
   auto& r = o.clock;
   auto& i = o.imu;
+  auto& w = o.odometry;
   return {
       {"seed", &o.seed},
       {"origin_latitude_deg", &o.origin_latitude_deg},
@@ -161,6 +162,16 @@ std::vector<ScenarioField> scenarioFields(ScenarioOptions& o) {
       {"imu.attitude_roll_pitch_sigma_deg", &i.attitude_roll_pitch_sigma_deg},
       {"imu.attitude_yaw_sigma_deg", &i.attitude_yaw_sigma_deg},
       {"imu.attitude_correlation_s", &i.attitude_correlation_s},
+
+      {"odometry.enabled", &w.enabled},
+      {"odometry.rate_hz", &w.rate_hz},
+      {"odometry.speed_scale_error", &w.speed_scale_error},
+      {"odometry.speed_bias_mps", &w.speed_bias_mps},
+      {"odometry.speed_noise_mps", &w.speed_noise_mps},
+      {"odometry.speed_quantum_mps", &w.speed_quantum_mps},
+      {"odometry.yaw_rate_bias_dps", &w.yaw_rate_bias_dps},
+      {"odometry.yaw_rate_noise_dps", &w.yaw_rate_noise_dps},
+      {"odometry.yaw_rate_quantum_dps", &w.yaw_rate_quantum_dps},
   };
 }
 

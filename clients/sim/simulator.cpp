@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "clients/sim/city_model.h"
 #include "clients/sim/drive.h"
 #include "clients/sim/gnss_simulator.h"
 #include "clients/sim/imu_model.h"
+#include "clients/sim/odometry_model.h"
 #include "clients/sim/random_streams.h"
 #include "clients/sim/receiver_clock.h"
 #include "clients/sim/street_grid.h"
@@ -87,6 +89,24 @@ std::vector<ImuSample> simulateImu(const ScenarioOptions& o, const World& world,
       ++next_epoch;
     }
     out.push_back(imu.measure(world.start + offset, specific_force, angular_rate, attitude));
+  }
+  return out;
+}
+
+std::vector<OdometrySample> simulateOdometry(const ScenarioOptions& o, const World& world, const sim::Drive& drive) {
+  std::vector<OdometrySample> out;
+  if (!o.odometry.enabled) return out;
+  sim::OdometryModel odometry(o.odometry, sim::makeStream(o.seed, sim::RandomStream::Odometry));
+  const GpsNanos period = fromSeconds(1.0 / o.odometry.rate_hz);
+  const int n = sampleCount(o.drive.duration_s, period);
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const GpsNanos offset = static_cast<GpsNanos>(i) * period;
+    const double t = toSeconds(offset);
+    const sim::VehicleState state = drive.at(t);
+    // Forward speed is the body x component (negative when reversing); yaw about the body up axis.
+    const double forward = (state.attitude.toRotationMatrix().transpose() * state.velocity).x();
+    out.push_back(odometry.measure(world.start + offset, forward, drive.angularRate(t).z()));
   }
   return out;
 }
@@ -211,16 +231,27 @@ SimulatedLog simulate(const ScenarioOptions& o) {
   std::vector<ImuSample> imu = simulateImu(o, world, drive, log.epoch_truth);
   stats.imu_samples = static_cast<int>(imu.size());
 
-  // Merge by time; an IMU sample goes before the epoch records of the same time.
-  log.records.reserve(imu.size() + 3 * groups.size());
-  std::size_t i = 0;
+  std::vector<OdometrySample> odometry = simulateOdometry(o, world, drive);
+  stats.odometry_samples = static_cast<int>(odometry.size());
+
+  // Merge by time; IMU and odometry samples go before the epoch records of the same time.
+  log.records.reserve(imu.size() + odometry.size() + 3 * groups.size());
+  std::size_t i = 0, w = 0;
+  auto samplesUpTo = [&](GpsNanos t) {
+    while ((i < imu.size() && imu[i].time <= t) || (w < odometry.size() && odometry[w].time <= t)) {
+      if (w >= odometry.size() || (i < imu.size() && imu[i].time <= odometry[w].time))
+        log.records.emplace_back(std::move(imu[i++]));
+      else
+        log.records.emplace_back(std::move(odometry[w++]));
+    }
+  };
   for (EpochGroup& g : groups) {
-    while (i < imu.size() && imu[i].time <= g.time) log.records.emplace_back(std::move(imu[i++]));
+    samplesUpTo(g.time);
     if (g.gnss) log.records.emplace_back(std::move(*g.gnss));
     if (g.fix) log.records.emplace_back(*g.fix);
     log.records.emplace_back(g.truth);
   }
-  while (i < imu.size()) log.records.emplace_back(std::move(imu[i++]));
+  samplesUpTo(std::numeric_limits<GpsNanos>::max());
   return log;
 }
 
@@ -247,12 +278,13 @@ std::string describeStats(const SimulationStats& s) {
   return fmt::format(
       "GNSS epochs        {} ({} without any satellite, {} with fewer than 4)\n"
       "IMU samples        {}\n"
+      "odometry samples   {}\n"
       "satellites/epoch   {:.1f} received of {:.1f} above the mask ({} blocked signals not received)\n"
       "signal paths       LOS {:.1f} %, multipath {:.1f} %, NLOS {:.1f} %; {} epochs with 3+ NLOS\n"
       "SPP fixes          {} ({} epochs failed, {} implausible fixes dropped)\n"
       "SPP 2D error       mean {:.2f} m, median {:.2f} m, 95 % {:.2f} m, RMS {:.2f} m, max {:.2f} m\n"
       "drive              {:.0f} m, top speed {:.1f} m/s\n",
-      s.gnss_epochs, s.empty_epochs, s.epochs_below_four, s.imu_samples, s.mean_satellites, s.mean_above_mask,
+      s.gnss_epochs, s.empty_epochs, s.epochs_below_four, s.imu_samples, s.odometry_samples, s.mean_satellites, s.mean_above_mask,
       s.blocked_not_received, share(s.los), share(s.multipath), share(s.nlos), s.epochs_with_three_nlos, s.fixes,
       s.failed_fixes, s.implausible_fixes, s.fix_error_2d_mean, s.fix_error_2d_median, s.fix_error_2d_p95,
       s.fix_error_2d_rms, s.fix_error_2d_max, s.distance_m, s.max_speed_mps);

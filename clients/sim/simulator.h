@@ -22,6 +22,7 @@ struct SimulationStats {
   int gnss_epochs = 0;           // epochs simulated (those with no satellite at all are not logged)
   int empty_epochs = 0;          // epochs without a single received satellite
   int imu_samples = 0;
+  int odometry_samples = 0;
   double mean_satellites = 0;    // received per epoch
   double mean_above_mask = 0;    // geometrically above the elevation mask per epoch
   int los = 0, multipath = 0, nlos = 0;  // received signals by path

@@ -109,3 +109,14 @@ imu:
   attitude_roll_pitch_sigma_deg: 0.2
   attitude_yaw_sigma_deg: 1
   attitude_correlation_s: 60
+
+odometry:                      # wheel odometry (vehicle bus); off so the documented GNSS/IMU figures hold
+  enabled: false               # --set odometry.enabled=true adds ODOM records
+  rate_hz: 10
+  speed_scale_error: 0.01      # constant fractional scale-factor error (tyre radius)
+  speed_bias_mps: 0.02         # constant offset
+  speed_noise_mps: 0.05        # white, per sample
+  speed_quantum_mps: 0.01      # resolution of the reported speed
+  yaw_rate_bias_dps: 0.05      # constant gyro offset
+  yaw_rate_noise_dps: 0.1      # white, per sample
+  yaw_rate_quantum_dps: 0.01   # resolution of the reported yaw rate

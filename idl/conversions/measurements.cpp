@@ -76,6 +76,13 @@ Check atLeast(const std::string& field, double v, double lo) {
   return invalid(fmt::format("{} = {} (must be >= {})", field, v, lo));
 }
 
+// A variance a factor divides by: zero would give it an infinite weight.
+Check positive(const std::string& field, double v) {
+  if (auto f = finite(field, v)) return f;
+  if (v > 0) return std::nullopt;
+  return invalid(fmt::format("{} = {} (must be > 0)", field, v));
+}
+
 Check within(const std::string& field, double v, double lo, double hi, std::string_view bounds) {
   if (auto f = finite(field, v)) return f;
   if (v >= lo && v <= hi) return std::nullopt;
@@ -331,6 +338,41 @@ Decoded<PositionFix> fromWire(const canyon_v1_PositionFix& s) {
   fix.hdop = s.hdop;
   fix.num_satellites = s.num_satellites;
   return Decoded<PositionFix>::accept(std::move(fix), std::move(header));
+}
+
+// ---- odometry ---------------------------------------------------------------------------------
+
+OwnedSample<canyon_v1_OdometrySample> toWire(const OdometrySample& odometry, std::string_view vehicle_id,
+                                             std::uint64_t seq) {
+  OwnedSample<canyon_v1_OdometrySample> out;
+  stampHeader(*out, "OdometrySample", vehicle_id, odometry.time, seq);
+  out->speed_mps = odometry.speed;
+  out->yaw_rate_rps = odometry.yaw_rate;
+  out->speed_variance = odometry.speed_variance;
+  out->yaw_rate_variance = odometry.yaw_rate_variance;
+  out->has_body_velocity = odometry.body_velocity.has_value();
+  put3(out->body_velocity, odometry.body_velocity.value_or(Vec3::Zero()));
+  return out;
+}
+
+Decoded<OdometrySample> fromWire(const canyon_v1_OdometrySample& s) {
+  WireHeader header = headerOf(s);
+  if (auto f = checkHeader(header)) return rejected<OdometrySample>(*f, std::move(header));
+  Check check = finite("speed_mps", s.speed_mps);
+  if (!check) check = finite("yaw_rate_rps", s.yaw_rate_rps);
+  if (!check) check = positive("speed_variance", s.speed_variance);
+  if (!check) check = positive("yaw_rate_variance", s.yaw_rate_variance);
+  if (!check && s.has_body_velocity) check = finiteArray("body_velocity", s.body_velocity);
+  if (check) return rejected<OdometrySample>(*check, std::move(header));
+
+  OdometrySample odometry;
+  odometry.time = s.time_ns;
+  odometry.speed = s.speed_mps;
+  odometry.yaw_rate = s.yaw_rate_rps;
+  odometry.speed_variance = s.speed_variance;
+  odometry.yaw_rate_variance = s.yaw_rate_variance;
+  if (s.has_body_velocity) odometry.body_velocity = get3(s.body_velocity);
+  return Decoded<OdometrySample>::accept(std::move(odometry), std::move(header));
 }
 
 }  // namespace canyon

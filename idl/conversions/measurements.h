@@ -27,10 +27,13 @@ OwnedSample<canyon_v1_PseudorangeEpoch> toWire(const PseudorangeEpoch& epoch,
                                                std::string_view vehicle_id, std::uint64_t seq);
 OwnedSample<canyon_v1_PositionFix> toWire(const PositionFix& fix, std::string_view vehicle_id,
                                           std::uint64_t seq);
+OwnedSample<canyon_v1_OdometrySample> toWire(const OdometrySample& odometry, std::string_view vehicle_id,
+                                             std::uint64_t seq);
 
 Decoded<ImuSample> fromWire(const canyon_v1_ImuSample& sample);
 Decoded<PseudorangeEpoch> fromWire(const canyon_v1_PseudorangeEpoch& sample);
 Decoded<PositionFix> fromWire(const canyon_v1_PositionFix& sample);
+Decoded<OdometrySample> fromWire(const canyon_v1_OdometrySample& sample);
 
 // An orientation quaternion is accepted with the log format's tolerance, kQuaternionNormTolerance
 // (it is not renormalised, so that the round trip stays exact; consumers normalise).

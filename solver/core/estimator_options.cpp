@@ -176,6 +176,15 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     s.integer("min_remaining", o.ekf_consistency.min_remaining);
   }
   {
+    Section s(top.child("odometry"), "odometry.", source);
+    s.boolean("enabled", o.odometry.enabled);
+    s.number("max_age_s", o.odometry.max_age_s, 1.0, true);
+    s.number("max_gap_s", o.odometry.max_gap_s, 1.0, true);
+    s.number("min_speed", o.odometry.min_speed, 1.0, true);
+    s.boolean("non_holonomic", o.odometry.non_holonomic);
+    s.number("non_holonomic_sigma", o.odometry.non_holonomic_sigma, 1.0, true);
+  }
+  {
     Section s(top.child("imu"), "imu.", source);
     s.number("max_gap_s", o.imu.max_gap_s, 1.0, true);
     const std::string mechanisation = s.text("mechanisation");

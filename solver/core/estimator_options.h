@@ -63,6 +63,17 @@ struct ConsistencyCheck {
   int min_remaining = 5;      // a position, a clock and one redundant measurement
 };
 
+// Vehicle odometry (docs/models.md, "Odometry"): each GNSS epoch takes the newest speed and the
+// yaw rate integrated since the previous epoch.
+struct OdometryOptions {
+  bool enabled = true;               // false: odometry samples are accepted and ignored
+  double max_age_s = 0.2;            // s, a speed older than this at an epoch is not used
+  double max_gap_s = 0.5;            // s, a longer stretch without samples drops that interval's turn
+  double min_speed = 1.0;            // m/s, below it the velocity has no usable direction (no yaw-rate factor)
+  bool non_holonomic = false;        // constrain the vehicle's lateral and vertical velocity
+  double non_holonomic_sigma = 0.1;  // m/s
+};
+
 enum class LinearSolverKind { Cholesky, QR };
 
 // Reference: re-solve the window from scratch each epoch (WindowSmoother). Incremental: keep the
@@ -109,6 +120,7 @@ struct EstimatorOptions {
   std::map<std::string, ins::ImuNoise> vehicle_imu_noise;
   const ins::ImuNoise& imuNoiseFor(const std::string& vehicle) const;
   ConsistencyCheck ekf_consistency;  // the EKFs' innovation test and exclusion
+  OdometryOptions odometry;
   SmootherOptions smoother;
   double retention_s = 600.0;        // s of marginalised history kept so the window can grow back
 };

@@ -15,6 +15,9 @@ class EkfEstimator final : public Estimator {
   void processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                     const std::vector<FactorPtr>& measurements, EpochResult& result) override;
   VecX newestState() const override { return ekf_.mean(); }
+  Mat3 newestVelocityCovariance() const override {
+    return ekf_.covariance().block<3, 3>(StateLayout::kVelocity, StateLayout::kVelocity);
+  }
 
  private:
   StateEstimate current() const;

@@ -6,8 +6,11 @@
 
 #include "solver/estimation/ekf_estimator.h"
 #include "solver/estimation/fgo_estimator.h"
+#include "solver/factors/non_holonomic_factor.h"
+#include "solver/factors/odometry_speed_factor.h"
 #include "solver/factors/position_fix_factor.h"
 #include "solver/factors/pseudorange_factor.h"
+#include "solver/factors/yaw_rate_factor.h"
 #include "solver/geodesy.h"
 #include "solver/gnss/spp.h"
 #include "solver/gnss/weighting.h"
@@ -68,6 +71,60 @@ std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
   return std::nullopt;
 }
 
+std::optional<Refusal> Estimator::addOdometry(const OdometrySample& s) {
+  if (initialized_ && s.time < last_epoch_time_)
+    return Refusal{RefusalCode::OutOfOrder, "odometry sample is older than the last processed epoch"};
+  if (auto refused = odometry_.add(s)) return refused;
+  if (!initialized_) odometry_.prune(s.time - kImuKeptBeforeInitialization);
+  return std::nullopt;
+}
+
+std::vector<FactorPtr> Estimator::odometryFactors(GpsNanos time, const Vec3& anchor) const {
+  const OdometryOptions& o = options_.odometry;
+  std::vector<FactorPtr> out;
+  if (!o.enabled || odometry_.empty()) return out;
+  const auto seconds = [](double s) { return static_cast<GpsNanos>(std::llround(s * kNanosPerSecond)); };
+  const std::optional<OdometrySample> now = odometry_.at(time, seconds(o.max_age_s));
+  if (!now) return out;
+  out.push_back(std::make_shared<OdometrySpeedFactor>(time, now->speed, now->speed_variance));
+  if (initialized_ && std::abs(now->speed) >= o.min_speed) {
+    const std::optional<OdometrySample> before = odometry_.at(last_epoch_time_, seconds(o.max_age_s));
+    const auto turn = odometry_.turnBetween(last_epoch_time_, time, seconds(o.max_gap_s));
+    if (before && std::abs(before->speed) >= o.min_speed && turn) {
+      // A filter keeps only the current state: the previous velocity enters as its filtered value.
+      if (isFactorGraph(kind_))
+        out.push_back(std::make_shared<YawRateFactor>(last_epoch_time_, time, anchor, turn->turn, turn->variance,
+                                                      o.min_speed));
+      else
+        out.push_back(std::make_shared<YawRateFactor>(time, newestState().segment<3>(StateLayout::kVelocity),
+                                                      newestVelocityCovariance(), anchor, turn->turn, turn->variance,
+                                                      o.min_speed));
+    }
+  }
+  if (o.non_holonomic) {
+    // The vehicle's left and up axes: from the AHRS attitude when the IMU gives one; otherwise
+    // only up, taken as the local vertical (a level road), since the heading is then the velocity
+    // direction and the lateral velocity is zero by construction.
+    const Mat3 r_gl = enuToEcefRotation(anchor);
+    const ImuSample* attitude = nullptr;
+    for (const ImuSample& s : imu_)
+      if (s.time <= time && s.orientation) attitude = &s;
+    const Vec3 measured = now->body_velocity.value_or(Vec3::Zero());
+    MatX axes;
+    VecX velocities;
+    if (attitude) {
+      const Mat3 r_eb = r_gl * attitude->orientation->toRotationMatrix();
+      axes = r_eb.rightCols<2>().transpose();
+      velocities = measured.tail<2>();
+    } else {
+      axes = r_gl.col(2).transpose();
+      velocities = measured.tail<1>();
+    }
+    out.push_back(std::make_shared<NonHolonomicFactor>(time, axes, velocities, o.non_holonomic_sigma));
+  }
+  return out;
+}
+
 std::optional<Refusal> Estimator::insertEpoch(GpsNanos, const std::vector<FactorPtr>&, EpochResult&) {
   return Refusal{RefusalCode::OutOfOrder, "an EKF cannot use an epoch older than its current state"};
 }
@@ -117,6 +174,7 @@ EpochResiduals Estimator::residualsAt(const VecX& state, const std::vector<Facto
   VecX error;
   double sum = 0;
   for (const FactorPtr& f : factors) {
+    if (f->keys().size() != 1) continue;  // a factor between two epochs has no residual of this one alone
     f->evaluate({&state}, error, nullptr);
     if (auto* pr = dynamic_cast<const PseudorangeFactor*>(f.get())) {
       r.satellites.push_back(
@@ -164,6 +222,9 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   const auto start = std::chrono::steady_clock::now();
   const StateKey key = time;
   std::optional<ProcessModel> transition;
+  const Vec3 anchor = first ? Vec3(first->mean.segment<3>(StateLayout::kPosition))
+                            : Vec3(newestState().segment<3>(StateLayout::kPosition));
+  for (FactorPtr& f : odometryFactors(time, anchor)) factors.push_back(std::move(f));
   if (!initialized_) {
     initializeState(key, time, first->mean, first->sigmas);
     initialized_ = true;
@@ -181,6 +242,7 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   }
   last_epoch_time_ = time;
   pruneImu(imuNeededFrom());
+  odometry_.prune(time);
   result.time = time;
   result.residuals = residualsAt(result.newest.state, factors);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

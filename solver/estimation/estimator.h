@@ -17,6 +17,7 @@
 #include "solver/core/factor.h"
 #include "solver/core/process_model.h"
 #include "solver/estimation/self_tuning_mixture.h"
+#include "solver/estimation/odometry_buffer.h"
 #include "solver/measurements.h"
 #include "solver/or_refusal.h"
 #include "solver/window.h"
@@ -93,6 +94,10 @@ class Estimator {
   // the factor graph inserts it between the held states around it when it lies inside the window
   // (and inside the IMU kept for that); otherwise, and always for the EKF, it is refused with
   // late = true and the reason.
+  // Odometry samples must come in time order; a non-finite sample, one with a variance that is not
+  // positive, or an out-of-order one is refused with the reason. They are buffered and used by the
+  // next GNSS epochs (docs/models.md, "Odometry"), not by late ones.
+  std::optional<Refusal> addOdometry(const OdometrySample& sample);
   EpochResult addPseudoranges(const PseudorangeEpoch& epoch);
   EpochResult addFix(const PositionFix& fix);
 
@@ -111,6 +116,9 @@ class Estimator {
   virtual void processEpoch(StateKey key, GpsNanos time, const std::optional<ProcessModel>& transition,
                             const std::vector<FactorPtr>& measurements, EpochResult& result) = 0;
   virtual VecX newestState() const = 0;
+  // The newest state's velocity covariance, for a model that holds that velocity fixed (a
+  // filter's yaw-rate update). Default: none known (a smoother re-estimates the state itself).
+  virtual Mat3 newestVelocityCovariance() const { return Mat3::Zero(); }
   // Inserts a state at `time` (older than the newest) with its measurement factors and solves,
   // filling `result` as processEpoch does. Refuses, changing nothing, when it cannot. Default: a
   // filter cannot.
@@ -136,6 +144,8 @@ class Estimator {
   // Refused when no observation is usable.
   OrRefusal<std::vector<FactorPtr>> pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
                                                        const Vec3& position) const;
+  // The odometry factors of the epoch at `time` on the state keyed `time` (and the previous one).
+  std::vector<FactorPtr> odometryFactors(GpsNanos time, const Vec3& anchor) const;
   EpochResiduals residualsAt(const VecX& state, const std::vector<FactorPtr>& factors) const;
   void pruneImu(GpsNanos before);
 
@@ -145,6 +155,7 @@ class Estimator {
   GpsNanos last_epoch_time_ = 0;
   std::vector<ImuSample> imu_;
   std::optional<SelfTuningMixture> mixture_;  // pseudorange_loss kind mixture
+  OdometryBuffer odometry_;
 };
 
 }  // namespace canyon

@@ -34,7 +34,12 @@ void FgoEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional
   }
   for (const FactorPtr& f : measurements) smoother_->addFactor(f);
   const MatX covariance = solveAndReport(result);
-  filtered_[key] = Filtered{result.newest.state, covariance, measurements};
+  // The filtered record keeps the factors on this state alone (a yaw-rate factor also ties the
+  // previous one): filteredInsertion linearises them at one state.
+  std::vector<FactorPtr> own;
+  for (const FactorPtr& f : measurements)
+    if (f->keys().size() == 1) own.push_back(f);
+  filtered_[key] = Filtered{result.newest.state, covariance, std::move(own)};
 }
 
 FgoEstimator::Filtered FgoEstimator::filteredInsertion(const Filtered& previous, const ProcessModel& into,

@@ -81,6 +81,8 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
       const auto start = Clock::now();
       if (const auto* imu = std::get_if<ImuSample>(&record)) {
         e.addImu(*imu);
+      } else if (const auto* odometry = std::get_if<OdometrySample>(&record)) {
+        e.addOdometry(*odometry);
       } else if (const auto* epoch = std::get_if<PseudorangeEpoch>(&record)) {
         if (e.coupling() == Coupling::Tight) {
           applyChanges(i);

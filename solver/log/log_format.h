@@ -20,6 +20,7 @@ inline constexpr std::size_t kGnssFields = 2;
 inline constexpr std::size_t kSatFields = 15;
 inline constexpr std::size_t kFixFields = 6, kFixFieldsWithCovariance = 12;
 inline constexpr std::size_t kTruthFields = 8;
+inline constexpr std::size_t kOdometryFields = 5, kOdometryFieldsWithBodyVelocity = 8;
 
 // PRNs are 1..63 in every constellation, so an epoch holds at most this many distinct satellites.
 inline constexpr int kMinPrn = 1, kMaxPrn = 63;

@@ -16,7 +16,8 @@
 namespace canyon {
 namespace {
 
-constexpr std::string_view kImuTag = "IMU", kGnssTag = "GNSS", kFixTag = "FIX", kTruthTag = "TRUTH";
+constexpr std::string_view kImuTag = "IMU", kGnssTag = "GNSS", kFixTag = "FIX", kTruthTag = "TRUTH",
+                           kOdometryTag = "ODOM";
 
 Vec3 readVec3(FieldCursor& f, std::string_view a, std::string_view b, std::string_view c) {
   Vec3 v;
@@ -126,6 +127,7 @@ std::optional<LogRecord> LogReader::handleRecordLine() {
   if (tag == kGnssTag) return openEpoch();
   if (tag == kFixTag) return readFix();
   if (tag == kTruthTag) return readTruth();
+  if (tag == kOdometryTag) return readOdometry();
   const int line = lineNumber();
   if (tag == kSatTag) {
     error(line, "SAT line outside a GNSS epoch (no open GNSS header announces it); satellite "
@@ -133,7 +135,7 @@ std::optional<LogRecord> LogReader::handleRecordLine() {
   } else if (tag == kLogMagic) {
     error(line, "header line repeated after the start of the log (concatenated logs?); ignored");
   } else {
-    error(line, fmt::format("unknown record tag {} (expected IMU, GNSS, SAT, FIX or TRUTH); line "
+    error(line, fmt::format("unknown record tag {} (expected IMU, GNSS, SAT, FIX, TRUTH or ODOM); line "
                             "dropped",
                             quoteField(tag)));
   }
@@ -202,6 +204,25 @@ std::optional<LogRecord> LogReader::readFix() {
     return std::nullopt;
   }
   return admit(std::move(fix));
+}
+
+std::optional<LogRecord> LogReader::readOdometry() {
+  if (!fieldCountIs(kOdometryTag, kOdometryFields, kOdometryFieldsWithBodyVelocity, "record dropped")) {
+    return std::nullopt;
+  }
+  FieldCursor f(kOdometryTag, fields_, 1);
+  OdometrySample s;
+  s.time = f.time("t_ns");
+  s.speed = f.real("speed");
+  s.yaw_rate = f.real("yaw_rate");
+  s.speed_variance = f.real("speed_var");
+  s.yaw_rate_variance = f.real("yaw_rate_var");
+  if (fields_.size() - 1 == kOdometryFieldsWithBodyVelocity) s.body_velocity = readVec3(f, "vx", "vy", "vz");
+  if (!f.ok()) {
+    error(lineNumber(), f.error() + "; record dropped");
+    return std::nullopt;
+  }
+  return admit(std::move(s));
 }
 
 std::optional<LogRecord> LogReader::readTruth() {

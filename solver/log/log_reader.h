@@ -54,6 +54,7 @@ class LogReader {
   std::optional<LogRecord> readImu();
   std::optional<LogRecord> readFix();
   std::optional<LogRecord> readTruth();
+  std::optional<LogRecord> readOdometry();
   std::optional<LogRecord> openEpoch();
   std::optional<LogRecord> addSatellite();
   std::optional<LogRecord> closeEpoch();

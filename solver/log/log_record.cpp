@@ -9,6 +9,7 @@ static_assert(std::is_same_v<std::variant_alternative_t<0, LogRecord>, ImuSample
 static_assert(std::is_same_v<std::variant_alternative_t<1, LogRecord>, PseudorangeEpoch>);
 static_assert(std::is_same_v<std::variant_alternative_t<2, LogRecord>, PositionFix>);
 static_assert(std::is_same_v<std::variant_alternative_t<3, LogRecord>, GroundTruth>);
+static_assert(std::is_same_v<std::variant_alternative_t<4, LogRecord>, OdometrySample>);
 static_assert(std::variant_size_v<LogRecord> == kNumRecordKinds);
 
 GpsNanos recordTime(const LogRecord& r) {
@@ -25,6 +26,7 @@ std::string_view recordTag(RecordKind kind) {
     case RecordKind::Gnss: return "GNSS";
     case RecordKind::Fix: return "FIX";
     case RecordKind::Truth: return "TRUTH";
+    case RecordKind::Odometry: return "ODOM";
   }
   return "?";
 }

@@ -111,6 +111,16 @@ void LogWriter::write(const GroundTruth& t) {
   emit(fmt::to_string(b));
 }
 
+void LogWriter::write(const OdometrySample& s) {
+  admitOrThrow(clocks_, s, RecordKind::Odometry);
+  fmt::memory_buffer b;
+  fmt::format_to(std::back_inserter(b), "ODOM {} {} {} {} {}", s.time, s.speed, s.yaw_rate, s.speed_variance,
+                 s.yaw_rate_variance);
+  if (s.body_velocity) appendVec3(b, *s.body_velocity);
+  b.push_back('\n');
+  emit(fmt::to_string(b));
+}
+
 void LogWriter::emit(const std::string& text) {
   out_.write(text.data(), static_cast<std::streamsize>(text.size()));
 }

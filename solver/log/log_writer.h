@@ -27,6 +27,7 @@ class LogWriter {
   void write(const PseudorangeEpoch& e);  // the GNSS header and one SAT line per satellite
   void write(const PositionFix& f);
   void write(const GroundTruth& t);
+  void write(const OdometrySample& s);
 
   // Why write(r) would refuse r (nullopt: it would write it).
   std::optional<std::string> problemWith(const LogRecord& r) const;

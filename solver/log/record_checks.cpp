@@ -150,6 +150,18 @@ std::optional<std::string> recordProblem(const GroundTruth& t) {
   return std::nullopt;
 }
 
+std::optional<std::string> recordProblem(const OdometrySample& s) {
+  if (auto p = timeProblem(s.time)) return p;
+  if (auto p = nonFinite("speed", s.speed)) return p;
+  if (auto p = nonFinite("yaw_rate", s.yaw_rate)) return p;
+  if (auto p = nonFinite("speed_var", s.speed_variance)) return p;
+  if (auto p = nonFinite("yaw_rate_var", s.yaw_rate_variance)) return p;
+  if (!(s.speed_variance > 0)) return fmt::format("speed_var {} must be > 0", s.speed_variance);
+  if (!(s.yaw_rate_variance > 0)) return fmt::format("yaw_rate_var {} must be > 0", s.yaw_rate_variance);
+  if (s.body_velocity) return nonFinite({"vx", "vy", "vz"}, *s.body_velocity);
+  return std::nullopt;
+}
+
 std::optional<std::string> recordProblem(const LogRecord& r) {
   return std::visit([](const auto& sample) { return recordProblem(sample); }, r);
 }

@@ -13,6 +13,7 @@ namespace canyon {
 std::optional<std::string> recordProblem(const ImuSample& s);
 std::optional<std::string> recordProblem(const PositionFix& f);
 std::optional<std::string> recordProblem(const GroundTruth& t);
+std::optional<std::string> recordProblem(const OdometrySample& s);
 
 // One satellite on its own (identity, finiteness, elevation, C/N0, ...).
 std::optional<std::string> satelliteProblem(const SatelliteObservation& o);

@@ -1,5 +1,5 @@
 #pragma once
-// Time order in a log: each record kind (IMU, GNSS, FIX, TRUTH) has its own clock and its times
+// Time order in a log: each record kind (IMU, GNSS, FIX, TRUTH, ODOM) has its own clock and its times
 // must strictly increase. An equal time is a duplicate record, an earlier one a step backwards;
 // both are rejected. Kinds may interleave freely.
 #include <array>

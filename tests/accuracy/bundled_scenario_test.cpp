@@ -99,6 +99,42 @@ TEST(BundledScenario, FgoTcWindowSweepDoesNotGetWorseFromOneSecondToBatch) {
   EXPECT_NEAR(smoothed[3], smoothed[4], 0.005 * smoothed[4]) << "30 s against batch";
 }
 
+// The bundled drive with the simulator's wheel odometry (odometry.enabled; nothing else changes).
+const SimulatedLog& withOdometry() {
+  static const SimulatedLog log = [] {
+    ScenarioOptions s = loadScenario(kConfig + "/scenarios/urban_canyon.yaml");
+    s.odometry.enabled = true;
+    return simulate(s);
+  }();
+  return log;
+}
+
+TEST(BundledScenarioWithOdometry, OdometryLowersTheRealTimeFgoTcError) {
+  constexpr double kGaussianEkfTc = 17.50;  // without odometry, documented above
+  for (bool non_holonomic : {false, true}) {
+    EstimatorOptions options = defaults();
+    options.odometry.non_holonomic = non_holonomic;
+    OfflineRunOptions o;
+    o.estimators = {EstimatorKind::EkfTc, EstimatorKind::FgoTc};
+    o.window = Window::ofSeconds(10);
+    const OfflineRun run = runOffline(withOdometry().records, options, o);
+    const double ekf = meanError(run, EstimatorKind::EkfTc, EstimateKind::RealTime);
+    const double fgo = meanError(run, EstimatorKind::FgoTc, EstimateKind::RealTime);
+    const double smoothed = meanError(run, EstimatorKind::FgoTc, EstimateKind::Smoothed);
+    const std::string with = non_holonomic ? "odometry + non-holonomic" : "odometry";
+    std::printf("bundled scenario with %s, 10 s window, 2D mean: ekf-tc %.2f m, fgo-tc real-time %.2f m "
+                "(%.2f x the Gaussian ekf-tc without odometry), smoothed %.2f m\n",
+                with.c_str(), ekf, fgo, fgo / kGaussianEkfTc, smoothed);
+    expectDocumented(ekf, non_holonomic ? 11.22 : 17.58, "ekf-tc with " + with);
+    expectDocumented(fgo, non_holonomic ? 11.18 : 12.10, "fgo-tc real-time with " + with);
+    expectDocumented(smoothed, non_holonomic ? 9.49 : 9.85, "fgo-tc smoothed with " + with);
+    // What holds (the 0.4 does not): the real-time smoother gains from odometry, and
+    // without the non-holonomic constraint it is well ahead of the filter with the same odometry.
+    EXPECT_LT(fgo, 0.75 * kGaussianEkfTc) << with;
+    if (!non_holonomic) EXPECT_LT(fgo, 0.75 * ekf) << with;
+  }
+}
+
 TEST(ScenarioWithoutNlos, TightCouplingIsMoreAccurateThanLooseCoupling) {
   // The same drive and city with blocked signals never received: multipath and LOS noise only.
   ScenarioOptions s = loadScenario(kConfig + "/scenarios/urban_canyon.yaml");

@@ -171,6 +171,32 @@ TEST(Conversions, PositionFixRoundTripIsBitExactWithAndWithoutCovariance) {
   }
 }
 
+TEST(Conversions, OdometryRoundTripIsBitExactWithAndWithoutBodyVelocity) {
+  Values v(41);
+  OdometrySample odometry;
+  odometry.time = 123456789;
+  odometry.speed = v.any(1);
+  odometry.yaw_rate = v.any(2);
+  odometry.speed_variance = 0.0025;
+  odometry.yaw_rate_variance = 3.0461741978670856e-06;
+  for (bool with_velocity : {false, true}) {
+    SCOPED_TRACE(with_velocity ? "with body velocity" : "without body velocity");
+    if (with_velocity) odometry.body_velocity = v.vec(20);
+    const auto wire = toWire(odometry, "car", 9);
+    EXPECT_EQ(wire->seq, 9u);
+    const Decoded<OdometrySample> back = fromWire(*wire);
+    ASSERT_TRUE(back.ok()) << back.reason();
+    EXPECT_EQ(back.header().vehicle_id, "car");
+    EXPECT_EQ(back.value().time, odometry.time);
+    EXPECT_EQ(bitsOf(back.value().speed), bitsOf(odometry.speed));
+    EXPECT_EQ(bitsOf(back.value().yaw_rate), bitsOf(odometry.yaw_rate));
+    EXPECT_EQ(bitsOf(back.value().speed_variance), bitsOf(odometry.speed_variance));
+    EXPECT_EQ(bitsOf(back.value().yaw_rate_variance), bitsOf(odometry.yaw_rate_variance));
+    ASSERT_EQ(back.value().body_velocity.has_value(), with_velocity);
+    if (with_velocity) expectSameBits(*back.value().body_velocity, *odometry.body_velocity, "body_velocity");
+  }
+}
+
 // ---- what cannot go on the wire -------------------------------------------------------------
 
 TEST(Conversions, ToWireRefusesVehicleIdsTheWireCannotCarry) {
@@ -324,6 +350,50 @@ TEST(Conversions, InvalidPositionFixIsRejectedNamingTheField) {
     auto wire = toWire(fix, "car", 0);
     wire->num_satellites = -4;
     expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "num_satellites = -4");
+  }
+}
+
+TEST(Conversions, InvalidOdometryIsRejectedNamingTheField) {
+  OdometrySample odometry;
+  odometry.speed_variance = 0.01;
+  odometry.yaw_rate_variance = 1e-4;
+  odometry.body_velocity = Vec3::Zero();
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->speed_mps = kNaN;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "speed_mps = nan");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->yaw_rate_rps = std::numeric_limits<double>::infinity();
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "yaw_rate_rps = inf");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->speed_variance = 0;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "speed_variance = 0");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->yaw_rate_variance = -1e-6;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "yaw_rate_variance = -1e-06");
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->body_velocity[2] = kNaN;
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_INVALID_VALUE, "body_velocity[2] = nan");
+  }
+  {
+    // The velocity is not read when it is not flagged as present.
+    auto wire = toWire(odometry, "car", 0);
+    wire->has_body_velocity = false;
+    wire->body_velocity[2] = kNaN;
+    EXPECT_TRUE(fromWire(*wire).ok());
+  }
+  {
+    auto wire = toWire(odometry, "car", 0);
+    wire->vehicle_id[0] = '\0';
+    expectRejected(fromWire(*wire), canyon_v1_DIAGNOSTIC_BAD_VEHICLE_ID, "vehicle_id is empty");
   }
 }
 

@@ -1,5 +1,5 @@
 // Fuzz target: the decoding of one journal row (server/journal.h) from its kind and payload, as a
-// restarted server reads them. The first byte picks the kind (0-5, 5 being unknown), the rest is
+// restarted server reads them. The first byte picks the kind (0-6, 6 being unknown), the rest is
 // the payload. A row either decodes or is refused with a reason; what decodes must encode back to a
 // payload that decodes to the same bits (what the server writes it reads back exactly).
 #include <cstdint>
@@ -33,6 +33,12 @@ bool sameBits(const canyon::JournalEntry& a, const canyon::JournalEntry& b) {
     const auto& f = std::get<canyon::PositionFix>(x->data);
     return std::memcmp(f.position.data(), std::get<canyon::PositionFix>(y.data).position.data(), 3 * sizeof(double)) == 0;
   }
+  if (const auto* x = std::get_if<canyon::SequencedOdometry>(&a)) {
+    const auto& y = std::get<canyon::SequencedOdometry>(b);
+    return x->sample.time == y.sample.time &&
+           std::memcmp(&x->sample.speed, &y.sample.speed, sizeof(double)) == 0 &&
+           std::memcmp(&x->sample.yaw_rate, &y.sample.yaw_rate, sizeof(double)) == 0;
+  }
   if (const auto* x = std::get_if<canyon::ControlOrder>(&a)) {
     const auto& y = std::get<canyon::ControlOrder>(b);
     return x->command == y.command && x->estimator == y.estimator &&
@@ -45,7 +51,7 @@ bool sameBits(const canyon::JournalEntry& a, const canyon::JournalEntry& b) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const std::int64_t kind = data[0] % 6;
+  const std::int64_t kind = data[0] % 7;
   const std::string body(reinterpret_cast<const char*>(data + 1), size - 1);
   std::string why;
   const auto entry = canyon::journalEntryFromRow(kind, 7, body, "fuzz", why);
@@ -60,6 +66,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     again = canyon::journalBody(canyon::AlignedSample{*imu});
   } else if (const auto* epoch = std::get_if<canyon::GnssEpoch>(&*entry)) {
     again = canyon::journalBody(canyon::AlignedSample{*epoch});
+  } else if (const auto* odometry = std::get_if<canyon::SequencedOdometry>(&*entry)) {
+    again = canyon::journalBody(canyon::AlignedSample{*odometry});
   } else {
     return 0;
   }

@@ -69,7 +69,7 @@ def ubx_seeds():
 
 def wire_seeds():
     rnd = random.Random(71)
-    names = ["imu", "pseudoranges", "fix", "estimate", "final_state", "residuals", "status"]
+    names = ["imu", "pseudoranges", "fix", "estimate", "final_state", "residuals", "status", "odometry"]
     return {n: bytes([k]) + bytes(rnd.getrandbits(8) for _ in range(600)) for k, n in enumerate(names)}
 
 
@@ -89,6 +89,7 @@ def journal_seeds():
         "batch": (3, "set-window all inf"),
         "reset": (3, "reset all 0"),
         "published": (4, ""),
+        "odometry": (5, "ODOM 1330840800005000000 8.25 0.0125 0.01 0.0004\n"),
     }
     return {name: bytes([kind]) + text.encode() for name, (kind, text) in rows.items()}
 

@@ -1,5 +1,5 @@
 // Fuzz target: the checks that every sample crossing the DDS wire passes before canyon uses it:
-// the server's input conversions (IMU, pseudorange epoch, position fix: fromWire) and the
+// the server's input conversions (IMU, pseudorange epoch, position fix, odometry: fromWire) and the
 // recorder's output rows (estimate, final state, residuals, status). The first byte picks the
 // type; the rest fills every field. Values are what the DDS deserialiser can deliver: any number,
 // strings terminated within their bound, booleans 0 or 1, sequences up to twice their bound.
@@ -83,6 +83,20 @@ void fix(FuzzBytes& in) {
   numbers(in, s.covariance_upper, 1);
   s.hdop = in.number(0.1);
   s.num_satellites = in.raw<std::int32_t>();
+  canyon::fromWire(s);
+}
+
+void odometry(FuzzBytes& in) {
+  canyon_v1_OdometrySample s{};
+  in.text(s.vehicle_id);
+  s.time_ns = in.raw<std::int64_t>();
+  s.seq = in.raw<std::uint64_t>();
+  s.speed_mps = in.number(10);
+  s.yaw_rate_rps = in.number(0.1);
+  s.speed_variance = in.number(0.01);
+  s.yaw_rate_variance = in.number(0.001);
+  s.has_body_velocity = in.flag();
+  numbers(in, s.body_velocity, 10);
   canyon::fromWire(s);
 }
 
@@ -174,7 +188,7 @@ void status(FuzzBytes& in) {
     e.latency_p50_us = in.number(10);
     e.latency_p99_us = in.number(10);
   });
-  for (canyon_v1_TopicCounts* c : {&s.imu, &s.pseudorange_epoch, &s.position_fix})
+  for (canyon_v1_TopicCounts* c : {&s.imu, &s.pseudorange_epoch, &s.position_fix, &s.odometry})
     *c = {in.raw<std::uint64_t>(), in.raw<std::uint64_t>(), in.raw<std::uint64_t>()};
   canyon::statusRows(s);
 }
@@ -184,7 +198,7 @@ void status(FuzzBytes& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzBytes in(data, size);
   try {
-    switch (in.byte() % 7) {
+    switch (in.byte() % 8) {
       case 0: imu(in); break;
       case 1: pseudoranges(in); break;
       case 2: fix(in); break;
@@ -192,6 +206,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 4: finalState(in); break;
       case 5: residuals(in); break;
       case 6: status(in); break;
+      case 7: odometry(in); break;
     }
   } catch (const std::invalid_argument&) {
     // a refused output sample (the recorder counts and reports it)

@@ -5,10 +5,13 @@
 
 #include "solver/core/process_model.h"
 #include "solver/factors/marginal_prior_factor.h"
+#include "solver/factors/non_holonomic_factor.h"
+#include "solver/factors/odometry_speed_factor.h"
 #include "solver/factors/position_fix_factor.h"
 #include "solver/factors/prior_factor.h"
 #include "solver/factors/pseudorange_factor.h"
 #include "solver/factors/transition_factor.h"
+#include "solver/factors/yaw_rate_factor.h"
 #include "solver/geodesy.h"
 
 namespace canyon {
@@ -71,6 +74,88 @@ TEST(FactorJacobians, TransitionWithImuMatchesNumerical) {
     TransitionFactor f(0, 1, makeProcessModel(c, inc, a.head<3>(), ProcessNoise{}));
     expectJacobiansMatch(f, {&a, &b}, 1e-5);
   }
+}
+
+TEST(FactorJacobians, OdometrySpeedMatchesNumerical) {
+  std::mt19937_64 rng(5);
+  for (Coupling c : {Coupling::Loose, Coupling::Tight}) {
+    const VecX x = randomState(c, rng);
+    OdometrySpeedFactor f(0, 7.5, 0.01);
+    expectJacobiansMatch(f, {&x}, 1e-6);
+  }
+}
+
+TEST(FactorJacobians, YawRateMatchesNumericalBetweenStatesAndOnOne) {
+  std::mt19937_64 rng(6);
+  for (Coupling c : {Coupling::Loose, Coupling::Tight}) {
+    const VecX a = randomState(c, rng), b = randomState(c, rng);
+    YawRateFactor between(0, 1, a.head<3>(), 0.2, 1e-4, 1.0);
+    expectJacobiansMatch(between, {&a, &b}, 1e-6);
+    YawRateFactor on_one(1, a.segment<3>(StateLayout::kVelocity), Mat3::Identity() * 0.01, a.head<3>(), 0.2, 1e-4, 1.0);
+    expectJacobiansMatch(on_one, {&b}, 1e-6);
+  }
+}
+
+TEST(FactorJacobians, NonHolonomicMatchesNumerical) {
+  std::mt19937_64 rng(7);
+  const VecX x = randomState(Coupling::Tight, rng);
+  const Mat3 r = enuToEcefRotation(x.head<3>());
+  NonHolonomicFactor f(0, r.rightCols<2>().transpose(), Eigen::Vector2d(0.1, 0.0), 0.1);
+  expectJacobiansMatch(f, {&x}, 1e-9);
+}
+
+// The models themselves: zero error on a consistent motion, the turn's sign and wrap-around.
+TEST(OdometryFactors, YawRateErrorIsTheTurnOfTheHorizontalVelocity) {
+  const Vec3 anchor = geodeticToEcef({0.39, 1.99, 20.0});
+  const Mat3 r_gl = enuToEcefRotation(anchor);
+  auto stateMoving = [&](double course, double up) {
+    VecX x = VecX::Zero(StateLayout::kLooseDim);
+    x.head<3>() = anchor;
+    x.segment<3>(StateLayout::kVelocity) = r_gl * Vec3(10 * std::cos(course), 10 * std::sin(course), up);
+    return x;
+  };
+  VecX error;
+  // Left turn by 0.3 rad (counter-clockwise from above), climbing does not change the course.
+  const VecX a = stateMoving(0.1, 0.0), b = stateMoving(0.4, 2.0);
+  YawRateFactor turn_left(0, 1, anchor, 0.3, 1e-4, 1.0);
+  turn_left.evaluate({&a, &b}, error, nullptr);
+  EXPECT_NEAR(error(0), 0.0, 1e-12);
+  YawRateFactor turn_right(0, 1, anchor, -0.3, 1e-4, 1.0);
+  turn_right.evaluate({&a, &b}, error, nullptr);
+  EXPECT_NEAR(error(0), 0.6, 1e-12);
+  // Across the +-pi cut the error stays the small angle between the directions.
+  const VecX c = stateMoving(M_PI - 0.05, 0.0), d = stateMoving(-M_PI + 0.05, 0.0);
+  YawRateFactor across(0, 1, anchor, 0.1, 1e-4, 1.0);
+  across.evaluate({&c, &d}, error, nullptr);
+  EXPECT_NEAR(error(0), 0.0, 1e-12);
+}
+
+TEST(OdometryFactors, FilterYawRateAddsThePreviousVelocityUncertaintyOnTheCourse) {
+  const Vec3 anchor = geodeticToEcef({0.39, 1.99, 20.0});
+  const Mat3 r_gl = enuToEcefRotation(anchor);
+  const Vec3 previous = r_gl * Vec3(10, 0, 0);  // east at 10 m/s: the course moves with the north velocity
+  const Mat3 covariance = r_gl * Vec3(0.0, 4.0, 9.0).asDiagonal() * r_gl.transpose();  // 2 m/s north sigma
+  const YawRateFactor f(1, previous, covariance, anchor, 0.0, 1e-4, 1.0);
+  // d course / d v_north = 1 / 10 rad per m/s: variance 1e-4 + (2 / 10)^2.
+  EXPECT_NEAR(f.sqrtInformation()(0, 0), 1.0 / std::sqrt(1e-4 + 0.04), 1e-9);
+  const YawRateFactor certain(1, previous, Mat3::Zero(), anchor, 0.0, 1e-4, 1.0);
+  EXPECT_NEAR(certain.sqrtInformation()(0, 0), 100.0, 1e-9);
+}
+
+TEST(OdometryFactors, SpeedErrorIsTheNormOfTheVelocityAndIgnoresReversing) {
+  VecX x = VecX::Zero(StateLayout::kLooseDim);
+  x.segment<3>(StateLayout::kVelocity) = Vec3(3, 4, 0);
+  VecX error;
+  std::vector<MatX> jacobians;
+  OdometrySpeedFactor(0, -5.0, 0.01).evaluate({&x}, error, &jacobians);
+  EXPECT_NEAR(error(0), 0.0, 1e-12);
+  OdometrySpeedFactor(0, 4.0, 0.01).evaluate({&x}, error, nullptr);
+  EXPECT_NEAR(error(0), 1.0, 1e-12);
+  // At standstill the norm has no direction: a zero Jacobian, not a division by zero.
+  x.segment<3>(StateLayout::kVelocity).setZero();
+  OdometrySpeedFactor(0, 4.0, 0.01).evaluate({&x}, error, &jacobians);
+  EXPECT_TRUE(jacobians[0].allFinite());
+  EXPECT_EQ(jacobians[0].norm(), 0.0);
 }
 
 TEST(FactorJacobians, PriorAndMarginalPriorMatchNumerical) {

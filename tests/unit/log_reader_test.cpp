@@ -133,6 +133,14 @@ std::string validLog() {
     truth.velocity = Vec3(1.5, -0.5, 0.25);
     truth.fixed = k != 3;
     w.write(truth);
+    OdometrySample odometry;
+    odometry.time = t;
+    odometry.speed = 8.5 + 0.25 * k;
+    odometry.yaw_rate = -0.0125 * k;
+    odometry.speed_variance = 0.0025;
+    odometry.yaw_rate_variance = 3e-6;
+    if (k % 2) odometry.body_velocity = Vec3(odometry.speed, 0.125, -0.0625);
+    w.write(odometry);
   }
   return out.str();
 }
@@ -182,7 +190,7 @@ TEST(LogReaderCorpus, EveryCaseIsReportedAtItsLineWithItsReasonAndKeepsTheGoodRe
 TEST(LogReader, ReadsAValidLogWithoutIssues) {
   const Log log = readText(validLog());
   for (const LogIssue& i : log.issues) ADD_FAILURE() << describe(i);
-  EXPECT_EQ(log.records.size(), 24u);
+  EXPECT_EQ(log.records.size(), 30u);
   ASSERT_TRUE(std::holds_alternative<PseudorangeEpoch>(log.records[1]));
   EXPECT_EQ(std::get<PseudorangeEpoch>(log.records[1]).observations.size(), 5u);
 }

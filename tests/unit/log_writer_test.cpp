@@ -79,6 +79,16 @@ void expectSame(const GroundTruth& a, const GroundTruth& b) {
   EXPECT_EQ(a.fixed, b.fixed);
 }
 
+void expectSame(const OdometrySample& a, const OdometrySample& b) {
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_TRUE(sameBits(a.speed, b.speed));
+  EXPECT_TRUE(sameBits(a.yaw_rate, b.yaw_rate));
+  EXPECT_TRUE(sameBits(a.speed_variance, b.speed_variance));
+  EXPECT_TRUE(sameBits(a.yaw_rate_variance, b.yaw_rate_variance));
+  ASSERT_EQ(a.body_velocity.has_value(), b.body_velocity.has_value());
+  if (a.body_velocity) EXPECT_TRUE(sameBits(*a.body_velocity, *b.body_velocity));
+}
+
 void expectSame(const LogRecord& a, const LogRecord& b) {
   ASSERT_EQ(a.index(), b.index());
   std::visit([&](const auto& x) { expectSame(x, std::get<std::decay_t<decltype(x)>>(b)); }, a);
@@ -165,6 +175,15 @@ std::vector<LogRecord> awkwardRecords(unsigned seed, int count) {
     truth.velocity = n.vec();
     truth.fixed = k % 3 != 0;
     records.emplace_back(truth);
+
+    OdometrySample odometry;
+    odometry.time = t;
+    odometry.speed = n.any();
+    odometry.yaw_rate = n.any();
+    odometry.speed_variance = std::fabs(n.any()) + std::numeric_limits<double>::denorm_min();
+    odometry.yaw_rate_variance = n.between(1e-12, 1.0);
+    if (k % 2 == 1) odometry.body_velocity = n.vec();
+    records.emplace_back(odometry);
   }
   return records;
 }
@@ -199,15 +218,17 @@ TEST(LogWriter, RoundTripIsBitExactForEveryRecordTypeWithAndWithoutOptionalField
     if (i.severity == IssueSeverity::Error) ADD_FAILURE() << describe(i);
   }
   ASSERT_EQ(log.records.size(), written.size());
-  int with_orientation = 0, with_covariance = 0;
+  int with_orientation = 0, with_covariance = 0, with_body_velocity = 0;
   for (std::size_t k = 0; k < written.size(); ++k) {
     SCOPED_TRACE(k);
     expectSame(written[k], log.records[k]);
     if (auto* imu = std::get_if<ImuSample>(&written[k])) with_orientation += imu->orientation.has_value();
     if (auto* fix = std::get_if<PositionFix>(&written[k])) with_covariance += fix->covariance.has_value();
+    if (auto* odometry = std::get_if<OdometrySample>(&written[k])) with_body_velocity += odometry->body_velocity.has_value();
   }
   EXPECT_EQ(with_orientation, 100);
   EXPECT_EQ(with_covariance, 100);
+  EXPECT_EQ(with_body_velocity, 100);
 }
 
 TEST(LogWriter, PerTypeOverloadsWriteTheSameTextAsTheVariant) {
@@ -290,6 +311,17 @@ TEST(LogWriter, RefusesRecordsTheReaderWouldRejectAndWritesNothingForThem) {
   GroundTruth before_epoch;
   before_epoch.time = -1;
   EXPECT_THROW(writer.write(before_epoch), std::invalid_argument);
+
+  OdometrySample odometry;
+  odometry.time = 10;
+  odometry.yaw_rate_variance = 1e-4;
+  EXPECT_THROW(writer.write(odometry), std::invalid_argument);  // speed variance 0
+  odometry.speed_variance = 0.01;
+  odometry.yaw_rate = std::nan("");
+  EXPECT_THROW(writer.write(odometry), std::invalid_argument);
+  odometry.yaw_rate = 0;
+  odometry.body_velocity = Vec3(1, std::numeric_limits<double>::infinity(), 0);
+  EXPECT_THROW(writer.write(odometry), std::invalid_argument);
   EXPECT_EQ(out.str(), header);
 }
 

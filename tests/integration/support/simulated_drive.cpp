@@ -7,10 +7,23 @@
 
 namespace canyon::test {
 
+namespace {
+ScenarioOptions shortDrive() {
+  ScenarioOptions options = loadScenario(std::string(CANYON_SCENARIO_DIR) + "/urban_canyon.yaml");
+  options.drive.duration_s = 120;
+  return options;
+}
+}  // namespace
+
 const SimulatedLog& simulatedDrive() {
+  static const SimulatedLog log = simulate(shortDrive());
+  return log;
+}
+
+const SimulatedLog& simulatedDriveWithOdometry() {
   static const SimulatedLog log = [] {
-    ScenarioOptions options = loadScenario(std::string(CANYON_SCENARIO_DIR) + "/urban_canyon.yaml");
-    options.drive.duration_s = 120;
+    ScenarioOptions options = shortDrive();
+    options.odometry.enabled = true;
     return simulate(options);
   }();
   return log;

@@ -41,6 +41,11 @@ struct SmootherSummary {
   std::string briefReport() const;
 };
 
+// No quantity in a canyon state comes near this (ECEF m, m/s, receiver clocks in m): a step that
+// takes a state past it, or to a non-finite value, diverged and is not taken.
+inline constexpr double kDivergedMagnitude = 1e12;
+inline bool isDivergedState(const VecX& x) { return !x.allFinite() || x.cwiseAbs().maxCoeff() > kDivergedMagnitude; }
+
 struct DepartedState {
   StateKey key;
   GpsNanos time;

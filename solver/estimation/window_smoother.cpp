@@ -235,7 +235,16 @@ SmootherSummary WindowSmoother::update() {
       break;
     }
     std::map<StateKey, Slot> candidate = states_;
-    for (auto& [k, s] : candidate) s.value += dx.segment(offset[k], s.value.size());
+    bool diverged = false;
+    for (auto& [k, s] : candidate) {
+      s.value += dx.segment(offset[k], s.value.size());
+      diverged |= isDivergedState(s.value);
+    }
+    if (diverged) {
+      summary.error = "the linear solve gave a non-finite or diverging step (a state beyond 1e12); the estimate was kept";
+      summary.termination = SmootherTermination::SolveFailed;
+      break;
+    }
     const double next = costAt(candidate);
     if (!options_.levenberg_marquardt || (std::isfinite(next) && next <= current)) {
       states_ = std::move(candidate);

@@ -640,14 +640,26 @@ bool IncrementalSmoother::acceptOrDamp(const std::vector<StateRecord*>& relin, c
     std::vector<VecX> moved_before;
     refreshValues(linear_->solve(active_end_, reach_, options_.wildfire_threshold), moved, moved_before);
     for (size_t i = 0; i < moved.size(); ++i) start.emplace(moved[i], moved_before[i]);  // no-op if known
-    const bool removed = linear_->remove(rows);
-    const bool lowers = stepLowersCost(ids, start);
-    if (!removed) rebuild(summary);
-    if (lowers) return true;
+    if (stepLowersCost(ids, start)) {
+      restoreUndamped(summary);
+      return true;
+    }
+    // The next trial's rows outweigh these tenfold: what their downdate leaves behind is lost in them.
+    if (!linear_->remove(rows)) rebuild(summary);
   }
   // No damping helped: keep the estimate from before the step.
   for (auto& [s, v] : start) const_cast<StateRecord*>(s)->value = v;
+  restoreUndamped(summary);
   return false;
+}
+
+void IncrementalSmoother::restoreUndamped(SmootherSummary& summary) {
+  // Not by downdating the damping rows: that leaves rounding of their size, lambda diag(H), in the
+  // factor, which swamps a weakly determined direction (the clock of a constellation without
+  // satellites, known to 1e-6 / m^2 through its prior). The next solves then moved the window
+  // along it by 1.3 times more every iteration, the cost hardly changing, until the states
+  // overflowed. Refactorising from the stored rows gives the undamped system exactly.
+  rebuild(summary);
 }
 
 void IncrementalSmoother::optimize(SmootherSummary& summary) {
@@ -662,11 +674,11 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     refreshValues(low, changed, before);
     work_.swept_positions += active_end_ - low;
     if (it == 0) work_.moved_states = static_cast<int>(changed.size());
-    bool finite = true;
-    for (const StateRecord* s : changed) finite &= s->value.allFinite();
-    if (!finite) {
+    bool diverged = false;
+    for (const StateRecord* s : changed) diverged |= isDivergedState(s->value);
+    if (diverged) {
       for (size_t i = 0; i < changed.size(); ++i) changed[i]->value = before[i];
-      summary.error = "the linear solve gave a non-finite step; the estimate was kept";
+      summary.error = "the linear solve gave a non-finite or diverging step (a state beyond 1e12); the estimate was kept";
       summary.termination = SmootherTermination::SolveFailed;
       rebuild_requested_ = true;
       break;

@@ -149,6 +149,7 @@ class IncrementalSmoother final : public Smoother {
   bool stepLowersCost(const std::vector<FactorId>& ids, const std::unordered_map<const StateRecord*, VecX>& before) const;
   bool acceptOrDamp(const std::vector<StateRecord*>& relin, const std::vector<StateRecord*>& changed,
                     const std::vector<VecX>& before, double& lambda, SmootherSummary& summary);
+  void restoreUndamped(SmootherSummary& summary);  // the factorisation without the damping rows
   double costOf(const std::vector<FactorId>& ids) const;
   void replaceRows(std::vector<std::pair<FactorId, LinearizedRows>>& replacements, SmootherSummary& summary);
 

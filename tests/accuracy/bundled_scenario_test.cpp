@@ -126,13 +126,37 @@ TEST(BundledScenarioWithOdometry, OdometryLowersTheRealTimeFgoTcError) {
                 "(%.2f x the Gaussian ekf-tc without odometry), smoothed %.2f m\n",
                 with.c_str(), ekf, fgo, fgo / kGaussianEkfTc, smoothed);
     expectDocumented(ekf, non_holonomic ? 11.22 : 17.58, "ekf-tc with " + with);
-    expectDocumented(fgo, non_holonomic ? 11.18 : 12.10, "fgo-tc real-time with " + with);
-    expectDocumented(smoothed, non_holonomic ? 9.49 : 9.85, "fgo-tc smoothed with " + with);
+    expectDocumented(fgo, non_holonomic ? 11.18 : 12.13, "fgo-tc real-time with " + with);
+    expectDocumented(smoothed, non_holonomic ? 9.49 : 9.87, "fgo-tc smoothed with " + with);
     // What holds (the 0.4 does not): the real-time smoother gains from odometry, and
     // without the non-holonomic constraint it is well ahead of the filter with the same odometry.
     EXPECT_LT(fgo, 0.75 * kGaussianEkfTc) << with;
     if (!non_holonomic) EXPECT_LT(fgo, 0.75 * ekf) << with;
   }
+}
+
+TEST(BundledScenarioWithOdometry, LevenbergMarquardtAtAFiveSecondWindowStaysWithGaussNewton) {
+  // The case that overflowed: at a 5 s window the odometry's nonlinearity makes Levenberg-Marquardt
+  // damp, and downdating the damping rows left rounding in the factor that swamped the Galileo
+  // clock (no Galileo satellite then, known only through its 1000 m prior): the window walked
+  // along it until the positions overflowed and the next prediction was not finite (an exception
+  // out of the run). Gauss-Newton never damps, so it is the yardstick.
+  std::map<bool, double> mean;
+  for (bool lm : {true, false}) {
+    EstimatorOptions options = defaults();
+    options.smoother.levenberg_marquardt = lm;
+    OfflineRunOptions o;
+    o.estimators = {EstimatorKind::FgoTc};
+    o.window = Window::ofSeconds(5);
+    const OfflineRun run = runOffline(withOdometry().records, options, o);
+    const ComparisonColumn c = evaluateRun(*run.find(EstimatorKind::FgoTc), run.truth, EstimateKind::RealTime);
+    EXPECT_EQ(c.stats.count, 301) << (lm ? "LM" : "GN");
+    mean[lm] = c.stats.mean;
+  }
+  std::printf("bundled scenario with odometry, 5 s window, fgo-tc real-time 2D mean: LM %.2f m, GN %.2f m\n",
+              mean[true], mean[false]);
+  expectDocumented(mean[true], 11.96, "fgo-tc real-time with odometry at 5 s, Levenberg-Marquardt");
+  EXPECT_NEAR(mean[true], mean[false], 0.03 * mean[false]);
 }
 
 TEST(ScenarioWithoutNlos, TightCouplingIsMoreAccurateThanLooseCoupling) {

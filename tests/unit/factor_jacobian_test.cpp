@@ -1,6 +1,7 @@
 // Every factor's analytic Jacobians agree with central differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "solver/core/process_model.h"
@@ -94,6 +95,43 @@ TEST(FactorJacobians, YawRateMatchesNumericalBetweenStatesAndOnOne) {
     YawRateFactor on_one(1, a.segment<3>(StateLayout::kVelocity), Mat3::Identity() * 0.01, a.head<3>(), 0.2, 1e-4, 1.0);
     expectJacobiansMatch(on_one, {&b}, 1e-6);
   }
+}
+
+TEST(FactorJacobians, OdometryAtLowAndZeroSpeed) {
+  // Checked when odometry's divergence was sought (it was not here). Between min_speed (1 m/s)
+  // and standstill the yaw-rate row is the true one scaled by |v_h|^2 / min_speed^2: the same
+  // direction, bounded instead of growing as 1 / |v_h|; at standstill both rows are zero.
+  const Vec3 anchor = geodeticToEcef({0.39, 1.99, 20.0});
+  const Mat3 enu_to_ecef = enuToEcefRotation(anchor);
+  const VecX still = VecX::Zero(StateLayout::kTightDim);
+  for (double speed : {2.0, 1.0, 0.5, 0.1}) {
+    VecX a = still, b = still;
+    a.head<3>() = b.head<3>() = anchor;
+    a.segment<3>(StateLayout::kVelocity) = enu_to_ecef * Vec3(speed, 0.1 * speed, 0.0);
+    b.segment<3>(StateLayout::kVelocity) = enu_to_ecef * Vec3(0.2 * speed, speed, 0.05);
+    const YawRateFactor f(0, 1, anchor, 1.0, 1e-4, 1.0);
+    VecX error;
+    std::vector<MatX> analytic;
+    f.evaluate({&a, &b}, error, &analytic);
+    const std::vector<MatX> numerical = numericalJacobians(f, {&a, &b});
+    for (int k = 0; k < 2; ++k) {
+      const VecX& v = (k == 0 ? a : b);
+      const Vec3 enu = enu_to_ecef.transpose() * v.segment<3>(StateLayout::kVelocity);
+      const double scale = std::min(1.0, enu.head<2>().squaredNorm());  // min_speed 1 m/s
+      EXPECT_LT((analytic[k] - scale * numerical[k]).cwiseAbs().maxCoeff(), 1e-5 * numerical[k].cwiseAbs().maxCoeff())
+          << "speed " << speed << " state " << k;
+    }
+    const OdometrySpeedFactor speed_factor(0, 3.0, 0.01);
+    expectJacobiansMatch(speed_factor, {&b}, 1e-6);
+  }
+  VecX error;
+  std::vector<MatX> jacobians;
+  YawRateFactor(0, 1, anchor, 1.0, 1e-4, 1.0).evaluate({&still, &still}, error, &jacobians);
+  EXPECT_TRUE(error.allFinite());
+  EXPECT_EQ(jacobians[0].cwiseAbs().maxCoeff(), 0.0);
+  OdometrySpeedFactor(0, 3.0, 0.01).evaluate({&still}, error, &jacobians);
+  EXPECT_DOUBLE_EQ(error(0), -3.0);
+  EXPECT_EQ(jacobians[0].cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(FactorJacobians, NonHolonomicMatchesNumerical) {

@@ -100,6 +100,66 @@ TEST(BundledScenario, FgoTcWindowSweepDoesNotGetWorseFromOneSecondToBatch) {
   EXPECT_NEAR(smoothed[3], smoothed[4], 0.005 * smoothed[4]) << "30 s against batch";
 }
 
+// The bundled drive with the simulator's wheel odometry (odometry.enabled; nothing else changes).
+const SimulatedLog& withOdometry() {
+  static const SimulatedLog log = [] {
+    ScenarioOptions s = loadScenario(kConfig + "/scenarios/urban_canyon.yaml");
+    s.odometry.enabled = true;
+    return simulate(s);
+  }();
+  return log;
+}
+
+TEST(BundledScenarioWithOdometry, OdometryLowersTheRealTimeFgoTcError) {
+  constexpr double kGaussianEkfTc = 17.50;  // without odometry, documented above
+  for (bool non_holonomic : {false, true}) {
+    EstimatorOptions options = defaults();
+    options.odometry.non_holonomic = non_holonomic;
+    OfflineRunOptions o;
+    o.estimators = {EstimatorKind::EkfTc, EstimatorKind::FgoTc};
+    o.window = Window::ofSeconds(10);
+    const OfflineRun run = runOffline(withOdometry().records, options, o);
+    const double ekf = meanError(run, EstimatorKind::EkfTc, EstimateKind::RealTime);
+    const double fgo = meanError(run, EstimatorKind::FgoTc, EstimateKind::RealTime);
+    const double smoothed = meanError(run, EstimatorKind::FgoTc, EstimateKind::Smoothed);
+    const std::string with = non_holonomic ? "odometry + non-holonomic" : "odometry";
+    std::printf("bundled scenario with %s, 10 s window, 2D mean: ekf-tc %.2f m, fgo-tc real-time %.2f m "
+                "(%.2f x the Gaussian ekf-tc without odometry), smoothed %.2f m\n",
+                with.c_str(), ekf, fgo, fgo / kGaussianEkfTc, smoothed);
+    expectDocumented(ekf, non_holonomic ? 11.22 : 17.58, "ekf-tc with " + with);
+    expectDocumented(fgo, non_holonomic ? 11.18 : 12.13, "fgo-tc real-time with " + with);
+    expectDocumented(smoothed, non_holonomic ? 9.49 : 9.87, "fgo-tc smoothed with " + with);
+    // What holds (the 0.4 does not): the real-time smoother gains from odometry, and
+    // without the non-holonomic constraint it is well ahead of the filter with the same odometry.
+    EXPECT_LT(fgo, 0.75 * kGaussianEkfTc) << with;
+    if (!non_holonomic) EXPECT_LT(fgo, 0.75 * ekf) << with;
+  }
+}
+
+TEST(BundledScenarioWithOdometry, LevenbergMarquardtAtAFiveSecondWindowStaysWithGaussNewton) {
+  // The case that overflowed: at a 5 s window the odometry's nonlinearity makes Levenberg-Marquardt
+  // damp, and downdating the damping rows left rounding in the factor that swamped the Galileo
+  // clock (no Galileo satellite then, known only through its 1000 m prior): the window walked
+  // along it until the positions overflowed and the next prediction was not finite (an exception
+  // out of the run). Gauss-Newton never damps, so it is the yardstick.
+  std::map<bool, double> mean;
+  for (bool lm : {true, false}) {
+    EstimatorOptions options = defaults();
+    options.smoother.levenberg_marquardt = lm;
+    OfflineRunOptions o;
+    o.estimators = {EstimatorKind::FgoTc};
+    o.window = Window::ofSeconds(5);
+    const OfflineRun run = runOffline(withOdometry().records, options, o);
+    const ComparisonColumn c = evaluateRun(*run.find(EstimatorKind::FgoTc), run.truth, EstimateKind::RealTime);
+    EXPECT_EQ(c.stats.count, 301) << (lm ? "LM" : "GN");
+    mean[lm] = c.stats.mean;
+  }
+  std::printf("bundled scenario with odometry, 5 s window, fgo-tc real-time 2D mean: LM %.2f m, GN %.2f m\n",
+              mean[true], mean[false]);
+  expectDocumented(mean[true], 11.96, "fgo-tc real-time with odometry at 5 s, Levenberg-Marquardt");
+  EXPECT_NEAR(mean[true], mean[false], 0.03 * mean[false]);
+}
+
 TEST(ScenarioWithoutNlos, TightCouplingIsMoreAccurateThanLooseCoupling) {
   // The same drive and city with blocked signals never received: multipath and LOS noise only.
   ScenarioOptions s = loadScenario(kConfig + "/scenarios/urban_canyon.yaml");

@@ -2,6 +2,12 @@
 // What the factor-graph estimators need from a smoother: states and factors in, a window that can
 // change between updates, estimates and covariances out. The reference WindowSmoother (re-solve
 // per epoch) and the incremental smoother both provide it, so they can be held against each other.
+//
+// Each state brings its manifold when it is added (core/state_manifold.h; Euclidean unless
+// given): a smoother solves for the tangent at each state's linearisation point and moves the
+// state by retraction, measures distances (relinearisation, convergence) in the tangent, and makes
+// its marginal priors on the tangent at their linearisation point. A Euclidean state is updated
+// by x += dx exactly as before manifolds existed.
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -9,6 +15,7 @@
 #include <vector>
 
 #include "solver/core/factor.h"
+#include "solver/core/state_manifold.h"
 #include "solver/time.h"
 #include "solver/window.h"
 
@@ -51,15 +58,16 @@ class Smoother {
  public:
   explicit Smoother(Window window) : window_(window) {}
   virtual ~Smoother() = default;
-  // States must be added with increasing keys and non-decreasing times.
-  virtual void addState(StateKey key, GpsNanos time, const VecX& initial) = 0;
+  // States must be added with increasing keys and non-decreasing times. manifold: how an update
+  // moves the state (Euclidean by default); throws std::invalid_argument when it does not fit.
+  virtual void addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) = 0;
   // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
   virtual void addFactor(FactorPtr factor) = 0;
   // For a measurement that arrived late: a state between two active ones (oldest < key < newest,
   // its time between theirs). The caller then replaces the factors that joined its neighbours.
   // Throws std::invalid_argument when the key or time is not strictly inside the window, and
   // std::logic_error when the smoother cannot insert (the default).
-  virtual void insertState(StateKey key, GpsNanos time, const VecX& initial) {
+  virtual void insertState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) {
     throw std::logic_error("not supported by this smoother");
   }
   // Removes an active factor (the pointer that was added). Throws std::invalid_argument when it is
@@ -77,6 +85,7 @@ class Smoother {
 
   virtual bool isActive(StateKey key) const = 0;
   virtual const VecX& value(StateKey key) const = 0;
+  virtual const StateManifold& manifold(StateKey key) const = 0;
   virtual GpsNanos time(StateKey key) const = 0;
   virtual std::vector<StateKey> activeKeys() const = 0;
   virtual StateKey newestKey() const = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "solver/ins/so3.h"
 
@@ -24,8 +25,18 @@ void StateManifold::check(const VecX& x, const VecX& dx) const {
     throw std::invalid_argument("a rotation block of the state manifold lies beyond the state");
 }
 
+void StateManifold::checkFits(long size, StateKey key) const {
+  if (!euclidean() && rotation_offsets_.back() + 3 > size)
+    throw std::invalid_argument("state " + std::to_string(key) + ": a rotation block at entry " + std::to_string(rotation_offsets_.back()) +
+                                " does not fit a state of " + std::to_string(size) + " entries");
+}
+
 void StateManifold::retract(VecX& x, const VecX& dx) const {
   check(x, dx);
+  if (euclidean()) {
+    x += dx;
+    return;
+  }
   // Rotation entries are overwritten below; adding first keeps the Euclidean path one expression.
   const VecX before = x;
   x += dx;
@@ -43,6 +54,22 @@ VecX StateManifold::localCoordinates(const VecX& x, const VecX& y) const {
     d.segment<3>(o) = ins::logMap(ins::expMap(a).transpose() * ins::expMap(b));
   }
   return d;
+}
+
+MatX StateManifold::localCoordinatesJacobian(const VecX& x, const VecX& y) const {
+  check(x, y);
+  MatX j = MatX::Identity(x.size(), x.size());
+  for (int o : rotation_offsets_) {
+    const Vec3 a = x.segment<3>(o), b = y.segment<3>(o);
+    j.block<3, 3>(o, o) = ins::rightJacobianInverse(ins::logMap(ins::expMap(a).transpose() * ins::expMap(b)));
+  }
+  return j;
+}
+
+double StateManifold::tangentDistance(const VecX& x, const VecX& y) const {
+  if (x.size() == 0) return 0.0;
+  if (euclidean()) return (x - y).lpNorm<Eigen::Infinity>();
+  return localCoordinates(x, y).lpNorm<Eigen::Infinity>();
 }
 
 std::vector<MatX> numericalJacobians(const Factor& f, const std::vector<const VecX*>& states,

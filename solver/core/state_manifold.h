@@ -20,10 +20,20 @@ class StateManifold {
   bool euclidean() const { return rotation_offsets_.empty(); }
   const std::vector<int>& rotationOffsets() const { return rotation_offsets_; }
 
+  // Throws std::invalid_argument, naming the state, when a rotation block lies beyond a state of
+  // this size.
+  void checkFits(long size, StateKey key) const;
+
   // x (+) dx. Throws std::invalid_argument when a rotation block does not fit in x or dx.
   void retract(VecX& x, const VecX& dx) const;
   // The d with x (+) d = y (for rotations with |d| < pi).
   VecX localCoordinates(const VecX& x, const VecX& y) const;
+  // d localCoordinates(x, y (+) e) / de at e = 0: the identity, with Jr^-1(localCoordinates) on the
+  // rotation blocks. What a factor written on x - x0 (a prior, a marginal) needs on a manifold.
+  MatX localCoordinatesJacobian(const VecX& x, const VecX& y) const;
+  // Largest entry of |localCoordinates(x, y)|: how far y lies from x in the tangent (the
+  // relinearisation threshold's measure); |x - y|_inf, bit for bit, on a Euclidean state.
+  double tangentDistance(const VecX& x, const VecX& y) const;
 
  private:
   void check(const VecX& x, const VecX& dx) const;

@@ -5,6 +5,7 @@
 #include <iterator>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include "solver/core/loss_cost.h"
 #include "solver/factors/marginal_prior_factor.h"
@@ -19,11 +20,16 @@ constexpr double kWindowToleranceS = 1e-3;
 WindowSmoother::WindowSmoother(SmootherOptions options, double retention_s)
     : Smoother(options.window), options_(options), retention_s_(retention_s) {}
 
-void WindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial) {
+WindowSmoother::Slot WindowSmoother::makeSlot(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold) {
+  if (!initial.allFinite()) throw std::invalid_argument("initial state is not finite");
+  manifold.checkFits(initial.size(), key);
+  return Slot{time, initial, std::move(manifold)};
+}
+
+void WindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold) {
   if (!states_.empty() && (key <= states_.rbegin()->first || time < states_.rbegin()->second.time))
     throw std::invalid_argument("states must be added with increasing keys and times");
-  if (!initial.allFinite()) throw std::invalid_argument("initial state is not finite");
-  states_[key] = Slot{time, initial};
+  states_[key] = makeSlot(key, time, initial, std::move(manifold));
 }
 
 void WindowSmoother::addFactor(FactorPtr factor) {
@@ -34,7 +40,7 @@ void WindowSmoother::addFactor(FactorPtr factor) {
   factors_.push_back(std::move(factor));
 }
 
-void WindowSmoother::insertState(StateKey key, GpsNanos time, const VecX& initial) {
+void WindowSmoother::insertState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold) {
   if (states_.size() < 2 || key <= states_.begin()->first || key >= states_.rbegin()->first)
     throw std::invalid_argument("an inserted state must lie strictly between the oldest and newest active states");
   if (states_.count(key)) throw std::invalid_argument("a state with this key is already active");
@@ -42,8 +48,7 @@ void WindowSmoother::insertState(StateKey key, GpsNanos time, const VecX& initia
   const auto before = std::prev(after);
   if (time <= before->second.time || time >= after->second.time)
     throw std::invalid_argument("an inserted state's time must lie between its neighbours' times");
-  if (!initial.allFinite()) throw std::invalid_argument("initial state is not finite");
-  states_[key] = Slot{time, initial};
+  states_[key] = makeSlot(key, time, initial, std::move(manifold));
 }
 
 void WindowSmoother::removeFactor(const FactorPtr& factor) {
@@ -93,8 +98,9 @@ Linearization WindowSmoother::linearizeFactor(const FactorPtr& f) {
   if (options_.relinearize_every_iteration) return f->linearize(x);
   auto it = linearizations_.find(f.get());
   bool fresh = it == linearizations_.end();
+  const std::vector<StateKey>& keys = f->keys();
   for (size_t i = 0; !fresh && i < x.size(); ++i)
-    fresh = (*x[i] - it->second.point[i]).lpNorm<Eigen::Infinity>() > options_.relinearize_threshold;
+    fresh = states_.at(keys[i]).manifold.tangentDistance(it->second.point[i], *x[i]) > options_.relinearize_threshold;
   if (fresh) {
     CachedLinearization c{f->linearize(x), {}};
     for (const VecX* v : x) c.point.push_back(*v);
@@ -102,7 +108,9 @@ Linearization WindowSmoother::linearizeFactor(const FactorPtr& f) {
     return it->second.lin;
   }
   Linearization moved = it->second.lin;
-  for (size_t i = 0; i < x.size(); ++i) moved.residual += moved.jacobians[i] * (*x[i] - it->second.point[i]);
+  for (size_t i = 0; i < x.size(); ++i) {
+    moved.residual += moved.jacobians[i] * states_.at(keys[i]).manifold.localCoordinates(it->second.point[i], *x[i]);
+  }
   return moved;
 }
 
@@ -152,8 +160,12 @@ void WindowSmoother::marginalizeOldest() {
     const VecX grad = b.tail(n - d) - h_no * ldlt.solve(b.head(d));
     std::vector<StateKey> keys(neighbor_set.begin(), neighbor_set.end());
     std::vector<VecX> x0;
-    for (StateKey k : keys) x0.push_back(states_.at(k).value);
-    m.prior = std::make_shared<MarginalPriorFactor>(keys, x0, schur, grad);
+    std::vector<StateManifold> manifolds;
+    for (StateKey k : keys) {
+      x0.push_back(states_.at(k).value);
+      manifolds.push_back(states_.at(k).manifold);
+    }
+    m.prior = std::make_shared<MarginalPriorFactor>(keys, x0, schur, grad, std::move(manifolds));
     factors_.push_back(m.prior);
   }
   for (const FactorPtr& f : m.consumed) {
@@ -235,7 +247,11 @@ SmootherSummary WindowSmoother::update() {
       break;
     }
     std::map<StateKey, Slot> candidate = states_;
-    for (auto& [k, s] : candidate) s.value += dx.segment(offset[k], s.value.size());
+    for (auto& [k, s] : candidate) {
+      // (Euclidean: in place, without the copy of the step retract() takes.)
+      if (s.manifold.euclidean()) s.value += dx.segment(offset[k], s.value.size());
+      else s.manifold.retract(s.value, dx.segment(offset[k], s.value.size()));
+    }
     const double next = costAt(candidate);
     if (!options_.levenberg_marquardt || (std::isfinite(next) && next <= current)) {
       states_ = std::move(candidate);

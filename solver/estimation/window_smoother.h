@@ -5,6 +5,7 @@
 // MarginalPriorFactor on the states that stay. Each marginalisation is kept (the consumed factors,
 // the state and the prior it made) for `retention_s` so that a larger window can be restored.
 // This is the smoother the incremental solver is held against: simple and obviously right.
+// Each step is solved on the states' tangents and applied by retraction (core/smoother.h).
 #include <deque>
 #include <limits>
 #include <map>
@@ -22,11 +23,11 @@ class WindowSmoother final : public Smoother {
   explicit WindowSmoother(SmootherOptions options, double retention_s = std::numeric_limits<double>::infinity());
 
   // States must be added with increasing keys and non-decreasing times.
-  void addState(StateKey key, GpsNanos time, const VecX& initial) override;
+  void addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) override;
   // Every key of the factor must be an active state; throws std::invalid_argument otherwise.
   void addFactor(FactorPtr factor) override;
   // A state strictly between the oldest and newest active states (see Smoother::insertState).
-  void insertState(StateKey key, GpsNanos time, const VecX& initial) override;
+  void insertState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) override;
   void removeFactor(const FactorPtr& factor) override;
   // Applies the window (marginalising or restoring states), then optimises the active states.
   SmootherSummary update() override;
@@ -35,6 +36,7 @@ class WindowSmoother final : public Smoother {
 
   bool isActive(StateKey key) const override { return states_.count(key) > 0; }
   const VecX& value(StateKey key) const override { return states_.at(key).value; }
+  const StateManifold& manifold(StateKey key) const override { return states_.at(key).manifold; }
   GpsNanos time(StateKey key) const override { return states_.at(key).time; }
   std::vector<StateKey> activeKeys() const override;
   StateKey newestKey() const override { return states_.rbegin()->first; }
@@ -50,7 +52,9 @@ class WindowSmoother final : public Smoother {
   double cost() const;
 
  private:
-  struct Slot { GpsNanos time; VecX value; };
+  struct Slot { GpsNanos time; VecX value; StateManifold manifold; };
+  // A new state's slot; throws std::invalid_argument when the value is not finite or the manifold does not fit it.
+  static Slot makeSlot(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold);
   struct Marginalization {
     StateKey key;
     Slot slot;

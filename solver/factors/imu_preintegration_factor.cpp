@@ -2,35 +2,34 @@
 
 #include <stdexcept>
 
-#include "solver/ins/ins_state_layout.h"
 #include "solver/ins/so3.h"
 #include "solver/ins/strapdown.h"
 
 namespace canyon {
 
-using ins::InsStateLayout;
-
-StateManifold insStateManifold() { return StateManifold::withRotationsAt({InsStateLayout::kAttitude}); }
+StateManifold insStateManifold(Coupling coupling) {
+  return StateManifold::withRotationsAt({StateLayout::attitudeIndex(coupling)});
+}
 
 ImuPreintegrationFactor::ImuPreintegrationFactor(StateKey i, StateKey j, ins::ImuPreintegration preintegration,
-                                                 const Vec3& gravitation)
+                                                 const Vec3& gravitation, Coupling coupling)
     : Factor({i, j}, sqrtInformationFromCovariance(preintegration.covariance())),
       preintegration_(std::move(preintegration)),
-      earth_(ins::earthTerms(preintegration_.dt(), gravitation)) {}
+      earth_(ins::earthTerms(preintegration_.dt(), gravitation)),
+      layout_(coupling) {}
 
 void ImuPreintegrationFactor::evaluate(const std::vector<const VecX*>& states, VecX& error,
                                        std::vector<MatX>* jacobians) const {
-  if (states.size() != 2 || states[0]->size() < InsStateLayout::kDim || states[1]->size() < InsStateLayout::kDim)
-    throw std::invalid_argument("imu_preintegration: needs two INS states of at least 15 entries");
+  layout_.check("imu_preintegration", states);
   const VecX& xi = *states[0];
   const VecX& xj = *states[1];
   const Vec3 w = ins::earthRotationEcef();
   const double dt = preintegration_.dt();
-  const Mat3 r_i = ins::expMap(xi.segment<3>(InsStateLayout::kAttitude));
-  const Mat3 r_j = ins::expMap(xj.segment<3>(InsStateLayout::kAttitude));
-  const Vec3 p_i = xi.segment<3>(InsStateLayout::kPosition), v_i = xi.segment<3>(InsStateLayout::kVelocity);
-  const Vec3 p_j = xj.segment<3>(InsStateLayout::kPosition), v_j = xj.segment<3>(InsStateLayout::kVelocity);
-  const ins::ImuBias bias{xi.segment<3>(InsStateLayout::kAccelBias), xi.segment<3>(InsStateLayout::kGyroBias)};
+  const Mat3 r_i = ins::expMap(xi.segment<3>(layout_.attitude));
+  const Mat3 r_j = ins::expMap(xj.segment<3>(layout_.attitude));
+  const Vec3 p_i = xi.segment<3>(StateLayout::kPosition), v_i = xi.segment<3>(StateLayout::kVelocity);
+  const Vec3 p_j = xj.segment<3>(StateLayout::kPosition), v_j = xj.segment<3>(StateLayout::kVelocity);
+  const ins::ImuBias bias{xi.segment<3>(StateLayout::kAccelBias), xi.segment<3>(layout_.gyro_bias)};
   const ins::PreintegratedDeltas d = preintegration_.corrected(bias);
   const Mat3& big_w = earth_.rotation;
 
@@ -51,26 +50,26 @@ void ImuPreintegrationFactor::evaluate(const std::vector<const VecX*>& states, V
   const Vec3 d_gyro = bias.gyro - preintegration_.bias().gyro;
   MatX ji = MatX::Zero(9, xi.size()), jj = MatX::Zero(9, xj.size());
   // Rotation row.
-  ji.block<3, 3>(0, InsStateLayout::kAttitude) = -jr_inv * r_j.transpose() * big_w.transpose() * r_i;
-  ji.block<3, 3>(0, InsStateLayout::kGyroBias) = -jr_inv * e_rot.transpose() *
+  ji.block<3, 3>(0, layout_.attitude) = -jr_inv * r_j.transpose() * big_w.transpose() * r_i;
+  ji.block<3, 3>(0, layout_.gyro_bias) = -jr_inv * e_rot.transpose() *
                                                  ins::rightJacobian(preintegration_.rotationByGyro() * d_gyro) *
                                                  preintegration_.rotationByGyro();
-  jj.block<3, 3>(0, InsStateLayout::kAttitude) = jr_inv;
+  jj.block<3, 3>(0, layout_.attitude) = jr_inv;
   // Velocity row.
-  ji.block<3, 3>(3, InsStateLayout::kAttitude) = ins::skew(ri_t * u_v);
-  ji.block<3, 3>(3, InsStateLayout::kVelocity) = -ri_t;
-  ji.block<3, 3>(3, InsStateLayout::kPosition) = -ri_t * wx;
-  ji.block<3, 3>(3, InsStateLayout::kAccelBias) = -preintegration_.velocityByAccel();
-  ji.block<3, 3>(3, InsStateLayout::kGyroBias) = -preintegration_.velocityByGyro();
-  jj.block<3, 3>(3, InsStateLayout::kVelocity) = ri_t * big_w;
-  jj.block<3, 3>(3, InsStateLayout::kPosition) = ri_t * big_w * wx;
+  ji.block<3, 3>(3, layout_.attitude) = ins::skew(ri_t * u_v);
+  ji.block<3, 3>(3, StateLayout::kVelocity) = -ri_t;
+  ji.block<3, 3>(3, StateLayout::kPosition) = -ri_t * wx;
+  ji.block<3, 3>(3, StateLayout::kAccelBias) = -preintegration_.velocityByAccel();
+  ji.block<3, 3>(3, layout_.gyro_bias) = -preintegration_.velocityByGyro();
+  jj.block<3, 3>(3, StateLayout::kVelocity) = ri_t * big_w;
+  jj.block<3, 3>(3, StateLayout::kPosition) = ri_t * big_w * wx;
   // Position row.
-  ji.block<3, 3>(6, InsStateLayout::kAttitude) = ins::skew(ri_t * u_p);
-  ji.block<3, 3>(6, InsStateLayout::kVelocity) = -ri_t * dt;
-  ji.block<3, 3>(6, InsStateLayout::kPosition) = -ri_t * (Mat3::Identity() + wx * dt);
-  ji.block<3, 3>(6, InsStateLayout::kAccelBias) = -preintegration_.positionByAccel();
-  ji.block<3, 3>(6, InsStateLayout::kGyroBias) = -preintegration_.positionByGyro();
-  jj.block<3, 3>(6, InsStateLayout::kPosition) = ri_t * big_w;
+  ji.block<3, 3>(6, layout_.attitude) = ins::skew(ri_t * u_p);
+  ji.block<3, 3>(6, StateLayout::kVelocity) = -ri_t * dt;
+  ji.block<3, 3>(6, StateLayout::kPosition) = -ri_t * (Mat3::Identity() + wx * dt);
+  ji.block<3, 3>(6, StateLayout::kAccelBias) = -preintegration_.positionByAccel();
+  ji.block<3, 3>(6, layout_.gyro_bias) = -preintegration_.positionByGyro();
+  jj.block<3, 3>(6, StateLayout::kPosition) = ri_t * big_w;
   *jacobians = {ji, jj};
 }
 

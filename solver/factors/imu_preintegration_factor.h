@@ -1,5 +1,5 @@
 #pragma once
-// The IMU between two INS states i and j (ins/ins_state_layout.h) as one preintegrated
+// The IMU between two strapdown states i and j (StateLayout::strapdownDimension: LC or TC) as one preintegrated
 // measurement (Forster et al. 2017, with the Earth's rotation as in ins/imu_preintegration.h).
 // With W = Exp(w_ie dt), the deltas d at the bias of state i (first-order corrected), and the
 // gravitation gamma held over the interval (G_v, G_p: ins::earthTerms):
@@ -11,6 +11,7 @@
 // separate factor (bias_random_walk_factor.h).
 #include "solver/core/factor.h"
 #include "solver/core/state_manifold.h"
+#include "solver/factors/strapdown_offsets.h"
 #include "solver/ins/imu_preintegration.h"
 
 namespace canyon {
@@ -20,8 +21,9 @@ class ImuPreintegrationFactor : public Factor {
   // gravitation: ins::gravitationEcef at a position of the interval (the caller's best estimate of
   // p_i; its gradient, ~3e-6 s^-2, makes a metre of error there 3e-6 m/s^2 of gravitation).
   // Throws std::invalid_argument when the preintegration's covariance is not positive definite
-  // (fewer than two intervals integrated).
-  ImuPreintegrationFactor(StateKey i, StateKey j, ins::ImuPreintegration preintegration, const Vec3& gravitation);
+  // (fewer than two intervals integrated). coupling: the layout of both states.
+  ImuPreintegrationFactor(StateKey i, StateKey j, ins::ImuPreintegration preintegration, const Vec3& gravitation,
+                          Coupling coupling);
 
   std::string_view type() const override { return "imu_preintegration"; }
   void evaluate(const std::vector<const VecX*>& states, VecX& error, std::vector<MatX>* jacobians) const override;
@@ -31,9 +33,10 @@ class ImuPreintegrationFactor : public Factor {
  private:
   ins::ImuPreintegration preintegration_;
   ins::EarthTerms earth_;
+  StrapdownOffsets layout_;
 };
 
-// The manifold of an INS state: the attitude block rotates, the rest is Euclidean.
-StateManifold insStateManifold();
+// The manifold of a strapdown state: the attitude block rotates, the rest is Euclidean.
+StateManifold insStateManifold(Coupling coupling);
 
 }  // namespace canyon

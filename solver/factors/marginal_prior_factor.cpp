@@ -2,6 +2,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <stdexcept>
+#include <string>
 
 namespace canyon {
 namespace {
@@ -22,9 +24,23 @@ MatX upperSquareRoot(const MatX& h, double& regularization) {
 }  // namespace
 
 MarginalPriorFactor::MarginalPriorFactor(std::vector<StateKey> keys, std::vector<VecX> x0, const MatX& information,
-                                         const VecX& gradient)
-    : Factor(std::move(keys), upperSquareRoot(information, regularization_)), x0_(std::move(x0)) {
+                                         const VecX& gradient, std::vector<StateManifold> manifolds)
+    : Factor(std::move(keys), upperSquareRoot(information, regularization_)), x0_(std::move(x0)),
+      manifolds_(std::move(manifolds)) {
+  if (!manifolds_.empty() && manifolds_.size() != x0_.size())
+    throw std::invalid_argument("marginal_prior: " + std::to_string(manifolds_.size()) + " manifolds for " +
+                                std::to_string(x0_.size()) + " states");
   offset_ = sqrt_information_.transpose().fullPivLu().solve(gradient);
+}
+
+void MarginalPriorFactor::tangent(size_t i, const VecX& x, Eigen::Ref<VecX> out, MatX* jacobian) const {
+  if (manifolds_.empty() || manifolds_[i].euclidean()) {
+    out = x - x0_[i];
+    if (jacobian) *jacobian = MatX();
+    return;
+  }
+  out = manifolds_[i].localCoordinates(x0_[i], x);
+  if (jacobian) *jacobian = manifolds_[i].localCoordinatesJacobian(x0_[i], x);
 }
 
 void MarginalPriorFactor::evaluate(const std::vector<const VecX*>& states, VecX& error,
@@ -33,32 +49,35 @@ void MarginalPriorFactor::evaluate(const std::vector<const VecX*>& states, VecX&
   const int n = static_cast<int>(sqrt_information_.cols());
   VecX dx(n);
   int row = 0;
+  if (jacobians) jacobians->clear();
   for (size_t i = 0; i < x0_.size(); ++i) {
-    dx.segment(row, x0_[i].size()) = *states[i] - x0_[i];
-    row += static_cast<int>(x0_[i].size());
+    const int d = static_cast<int>(x0_[i].size());
+    MatX tangent_jacobian;
+    tangent(i, *states[i], dx.segment(row, d), jacobians ? &tangent_jacobian : nullptr);
+    if (jacobians) {
+      MatX j = MatX::Zero(n, d);
+      if (tangent_jacobian.size() == 0) j.block(row, 0, d, d).setIdentity();
+      else j.block(row, 0, d, d) = tangent_jacobian;
+      jacobians->push_back(j);
+    }
+    row += d;
   }
   error = dx + sqrt_information_.fullPivLu().solve(offset_);
-  if (jacobians) {
-    jacobians->clear();
-    row = 0;
-    for (const VecX& x : x0_) {
-      MatX j = MatX::Zero(n, x.size());
-      j.block(row, 0, x.size(), x.size()).setIdentity();
-      jacobians->push_back(j);
-      row += static_cast<int>(x.size());
-    }
-  }
 }
 
 Linearization MarginalPriorFactor::linearize(const std::vector<const VecX*>& states) const {
   Linearization out;
   int col = 0;
   out.residual = offset_;
+  VecX dx;
+  MatX tangent_jacobian;
   for (size_t i = 0; i < x0_.size(); ++i) {
     const int d = static_cast<int>(x0_[i].size());
     const MatX block = sqrt_information_.middleCols(col, d);
-    out.residual += block * (*states[i] - x0_[i]);
-    out.jacobians.push_back(block);
+    dx.resize(d);
+    tangent(i, *states[i], dx, &tangent_jacobian);
+    out.residual += block * dx;
+    out.jacobians.push_back(tangent_jacobian.size() == 0 ? block : MatX(block * tangent_jacobian));
     col += d;
   }
   out.whitened_norm = out.residual.norm();

@@ -32,9 +32,6 @@ std::unique_ptr<LinearFactorization> makeFactorization(LinearSolverKind kind) {
   return std::make_unique<CholeskyFactorization>();
 }
 
-// Largest |a_i - b_i|, without a temporary vector (it runs for every state a solve moved).
-double maxAbsDifference(const VecX& a, const VecX& b) { return a.size() ? (a - b).lpNorm<Eigen::Infinity>() : 0.0; }
-
 // A relinearised factor keeps its previous Jacobian when no entry of a block moved by more than
 // this fraction of the block's largest entry (then only its right-hand side changes, which is much
 // cheaper). A pseudorange's line of sight turns by (move / range), about 5e-8 per metre: moves of
@@ -71,16 +68,24 @@ IncrementalSmoother::~IncrementalSmoother() = default;
 // ---------------------------------------------------------------------------------------------
 // Input
 
-void IncrementalSmoother::addState(StateKey key, GpsNanos time, const VecX& initial) {
+void IncrementalSmoother::addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold) {
   if (!states_.empty() && (key <= states_.rbegin()->first || time < states_.rbegin()->second.time))
     throw std::invalid_argument("states must be added with increasing keys and times (state " + std::to_string(key) + ")");
+  states_.emplace(key, makeRecord(key, time, initial, std::move(manifold), true));
+}
+
+IncrementalSmoother::StateRecord IncrementalSmoother::makeRecord(StateKey key, GpsNanos time, const VecX& initial,
+                                                                 StateManifold manifold, bool fresh) {
   if (initial.size() == 0) throw std::invalid_argument("state " + std::to_string(key) + " has no components");
   if (!initial.allFinite()) throw std::invalid_argument("initial value of state " + std::to_string(key) + " is not finite");
+  manifold.checkFits(initial.size(), key);
   StateRecord s;
   s.time = time;
   s.lin = initial;
   s.value = initial;
-  states_.emplace(key, std::move(s));
+  s.manifold = std::move(manifold);
+  s.fresh = fresh;
+  return s;
 }
 
 void IncrementalSmoother::addFactor(FactorPtr factor) {
@@ -104,7 +109,7 @@ void IncrementalSmoother::addFactor(FactorPtr factor) {
   }
 }
 
-void IncrementalSmoother::insertState(StateKey key, GpsNanos time, const VecX& initial) {
+void IncrementalSmoother::insertState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold) {
   if (states_.size() < 2 || key <= states_.begin()->first || key >= states_.rbegin()->first)
     throw std::invalid_argument("an inserted state must lie strictly between the oldest and newest active states");
   if (states_.count(key)) throw std::invalid_argument("a state with key " + std::to_string(key) + " is already active");
@@ -112,14 +117,8 @@ void IncrementalSmoother::insertState(StateKey key, GpsNanos time, const VecX& i
   const auto before = std::prev(after);
   if (time <= before->second.time || time >= after->second.time)
     throw std::invalid_argument("an inserted state's time must lie between its neighbours' times");
-  if (initial.size() == 0 || !initial.allFinite())
-    throw std::invalid_argument("initial value of inserted state " + std::to_string(key) + " is empty or not finite");
-  StateRecord s;
-  s.time = time;
-  s.lin = initial;
-  s.value = initial;
-  s.fresh = false;  // laid out by the refactorisation, in its place in time
-  states_.emplace(key, std::move(s));
+  // Not fresh: laid out by the refactorisation, in its place in time.
+  states_.emplace(key, makeRecord(key, time, initial, std::move(manifold), false));
   rebuild_requested_ = true;
 }
 
@@ -291,12 +290,7 @@ void IncrementalSmoother::restoreFitting(SmootherSummary& summary) {
     // The previous marginalisation's prior is usually among the factors coming back: it must be
     // found again when that marginalisation is restored in turn.
     const FactorPtr older_prior = history_.empty() ? nullptr : history_.back().prior;
-    StateRecord s;
-    s.time = m.time;
-    s.lin = m.value;
-    s.value = m.value;
-    s.fresh = false;
-    states_.emplace(m.key, std::move(s));
+    states_.emplace(m.key, makeRecord(m.key, m.time, m.value, std::move(m.manifold), false));
     for (FactorPtr& f : m.consumed) {
       const bool is_older_prior = older_prior && f == older_prior;
       const FactorId id = registerFactor(std::move(f));
@@ -376,7 +370,8 @@ void IncrementalSmoother::rebuild(SmootherSummary& summary) {
     for (StateKey k : layout) {
       StateRecord& s = states_.at(k);
       const MatX w = MatX::Identity(s.dim(), s.dim()) * std::sqrt(kRegularizationInformation);
-      const FactorId id = registerFactor(std::make_shared<RegularizationFactor>(std::vector<StateKey>{k}, s.value, w));
+      const FactorId id = registerFactor(std::make_shared<RegularizationFactor>(
+          std::vector<StateKey>{k}, s.value, w, std::vector<StateManifold>{s.manifold}));
       FactorRecord& r = factors_.at(id);
       r.rows = linearize(r);
       r.in_system = true;
@@ -443,13 +438,15 @@ void IncrementalSmoother::regularizeFresh(const std::vector<StateKey>& fresh, lo
   for (size_t r = 0; r < missing.size(); ++r)
     w.row(r) = std::sqrt(kRegularizationInformation) * eig.eigenvectors().col(missing[r]).transpose();
   VecX x0(info.cols());
+  std::vector<StateManifold> manifolds;
   long row = 0;
   for (StateKey k : fresh) {
-    const VecX& v = states_.at(k).value;
-    x0.segment(row, v.size()) = v;
-    row += v.size();
+    const StateRecord& f = states_.at(k);
+    x0.segment(row, f.value.size()) = f.value;
+    manifolds.push_back(f.manifold);
+    row += f.value.size();
   }
-  const FactorId id = registerFactor(std::make_shared<RegularizationFactor>(fresh, x0, w));
+  const FactorId id = registerFactor(std::make_shared<RegularizationFactor>(fresh, x0, w, std::move(manifolds)));
   FactorRecord& r = factors_.at(id);
   r.rows = linearize(r);
   r.in_system = true;
@@ -468,7 +465,7 @@ void IncrementalSmoother::marginalizeOldest(SmootherSummary& summary) {
   if (live_positions_.empty() || *live_positions_.begin() != oldest->second.position) rebuild(summary);
   const StateKey key = oldest->first;
   StateRecord& s = oldest->second;
-  Marginalization m{key, s.time, s.value, {}, nullptr};
+  Marginalization m{key, s.time, s.value, s.manifold, {}, nullptr};
   std::vector<ConsumedRows> consumed;
   std::set<StateKey> neighbors;
   const std::vector<FactorId> ids = s.factors;
@@ -479,7 +476,9 @@ void IncrementalSmoother::marginalizeOldest(SmootherSummary& summary) {
     for (StateKey k : r.factor->keys())
       if (k != key) neighbors.insert(k);
   }
-  m.prior = schurMarginal(key, consumed, [&](StateKey k) -> const VecX& { return states_.at(k).lin; });
+  m.prior = schurMarginal(
+      key, consumed, [&](StateKey k) -> const VecX& { return states_.at(k).lin; },
+      [&](StateKey k) -> const StateManifold& { return states_.at(k).manifold; });
   linear_->dropLeading(s.position, s.position + s.dim());
   live_positions_.erase(s.position);
   std::fill_n(owner_.begin() + s.position, s.dim(), nullptr);
@@ -510,6 +509,22 @@ void IncrementalSmoother::dropExpiredHistory() {
 // ---------------------------------------------------------------------------------------------
 // Solving
 
+void IncrementalSmoother::noteChanged(StateRecord& s, std::vector<StateRecord*>& changed, std::vector<VecX>& before) {
+  if (before.size() <= changed.size()) before.emplace_back();
+  before[changed.size()] = s.value;
+  s.moved_index = static_cast<long>(changed.size());
+  changed.push_back(&s);
+}
+
+void IncrementalSmoother::refreshOnManifold(StateRecord& s, const double* step, std::vector<StateRecord*>& changed,
+                                            std::vector<VecX>& before) {
+  VecX next = s.lin;
+  s.manifold.retract(next, Eigen::Map<const VecX>(step, s.dim()));
+  if (next == s.value) return;
+  noteChanged(s, changed, before);
+  s.value = std::move(next);
+}
+
 long IncrementalSmoother::refreshValues(long low, std::vector<StateRecord*>& changed, std::vector<VecX>& before) {
   // `before` keeps its vectors between calls, so refreshing the values allocates nothing.
   for (StateRecord* s : changed) s->moved_index = -1;
@@ -521,13 +536,14 @@ long IncrementalSmoother::refreshValues(long low, std::vector<StateRecord*>& cha
     if (!s || s == last) continue;
     last = s;
     const double* ds = d.data() + s->position;
+    if (!s->manifold.euclidean()) {
+      refreshOnManifold(*s, ds, changed, before);
+      continue;
+    }
     bool moved = false;
     for (int i = 0; i < s->dim() && !moved; ++i) moved = s->lin(i) + ds[i] != s->value(i);
     if (!moved) continue;
-    if (before.size() <= changed.size()) before.emplace_back();
-    before[changed.size()] = s->value;
-    s->moved_index = static_cast<long>(changed.size());
-    changed.push_back(s);
+    noteChanged(*s, changed, before);
     for (int i = 0; i < s->dim(); ++i) s->value(i) = s->lin(i) + ds[i];
   }
   return static_cast<long>(changed.size());
@@ -580,9 +596,18 @@ bool IncrementalSmoother::stepLowersCost(const std::vector<FactorId>& ids,
       at_before.push_back(&xb);
       at_after.push_back(&s.value);
       const MatX& j = r.rows.lin.jacobians[k];
-      model_before += j * (xb - s.lin);
-      model_after += j * (s.value - s.lin);
-      moved += j * (s.value - xb);
+      if (s.manifold.euclidean()) {
+        model_before += j * (xb - s.lin);
+        model_after += j * (s.value - s.lin);
+        moved += j * (s.value - xb);
+      } else {
+        // The rows are linear in the tangent at s.lin.
+        const VecX tangent_before = s.manifold.localCoordinates(s.lin, xb);
+        const VecX tangent_after = s.manifold.localCoordinates(s.lin, s.value);
+        model_before += j * tangent_before;
+        model_after += j * tangent_after;
+        moved += j * (tangent_after - tangent_before);
+      }
     }
     // Graduated non-convexity: the step was solved with the widened loss.
     const double cost_before = r.widening > 1 ? costUnder(f, at_before, f.loss().widened(r.widening)) : f.cost(at_before);
@@ -632,7 +657,9 @@ bool IncrementalSmoother::acceptOrDamp(const std::vector<StateRecord*>& relin, c
       LinearizedRows& d = damping[i];
       d.positions = {s.position};
       d.lin.jacobians = {MatX(scale.asDiagonal())};
-      d.lin.residual = scale.cwiseProduct(s.lin - start.at(relin[i]));
+      // The row pulls the tangent step d at s.lin towards start: scale (d - (start [-] s.lin)).
+      d.lin.residual = s.manifold.euclidean() ? VecX(scale.cwiseProduct(s.lin - start.at(relin[i])))
+                                              : VecX(-scale.cwiseProduct(s.manifold.localCoordinates(s.lin, start.at(relin[i]))));
       rows.push_back(&d);
     }
     linear_->add(rows);
@@ -673,12 +700,13 @@ void IncrementalSmoother::optimize(SmootherSummary& summary) {
     }
     std::vector<StateRecord*> relin;
     for (StateRecord* s : changed)
-      if (maxAbsDifference(s->value, s->lin) > options_.relinearize_threshold) relin.push_back(s);
+      if (s->manifold.tangentDistance(s->lin, s->value) > options_.relinearize_threshold) relin.push_back(s);
     // A step below step_tolerance ends the update: the weights of a continuous loss (Huber,
     // Cauchy) keep changing by amounts that no longer move the estimate, and IRLS converges
     // linearly, so waiting for them to settle below reweight_tolerance costs the iteration cap.
     double step = 0;
-    for (size_t i = 0; i < changed.size(); ++i) step = std::max(step, maxAbsDifference(changed[i]->value, before[i]));
+    for (size_t i = 0; i < changed.size(); ++i)
+      step = std::max(step, changed[i]->manifold.tangentDistance(before[i], changed[i]->value));
     if (relin.empty() && widened_.empty() && step < options_.step_tolerance) {
       summary.termination = SmootherTermination::Converged;
       break;

@@ -19,7 +19,8 @@
 //     first, so marginalising it is dropping its part of the factor (the remaining factor is that
 //     of the Schur complement); the MarginalPriorFactor it leaves is kept explicitly for later
 //     refactorisations, and the marginalisation is kept for retention_s so the window can grow;
-//  5. solve by partial back-substitution, then relinearise every state whose estimate moved more
+//  5. solve by partial back-substitution (each state's solution is a step on its tangent at its
+//     linearisation point, applied by retraction: core/smoother.h), then relinearise every state whose estimate moved more
 //     than relinearize_threshold from its linearisation point (fluid, as iSAM2) and reweight every
 //     robust factor whose IRLS weight changed by more than reweight_tolerance (or whose mixture
 //     component changed), each by replacing the factor's rows; repeat until nothing is left to
@@ -50,11 +51,11 @@ class IncrementalSmoother final : public Smoother {
   explicit IncrementalSmoother(SmootherOptions options, double retention_s = std::numeric_limits<double>::infinity());
   ~IncrementalSmoother() override;
 
-  void addState(StateKey key, GpsNanos time, const VecX& initial) override;
+  void addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) override;
   void addFactor(FactorPtr factor) override;
   // A late state strictly between the oldest and newest active ones, and the removal of a factor
   // (the transition it splits): both are taken at the next update() by a full refactorisation.
-  void insertState(StateKey key, GpsNanos time, const VecX& initial) override;
+  void insertState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) override;
   void removeFactor(const FactorPtr& factor) override;
   SmootherSummary update() override;
 
@@ -62,6 +63,7 @@ class IncrementalSmoother final : public Smoother {
 
   bool isActive(StateKey key) const override { return states_.count(key) > 0; }
   const VecX& value(StateKey key) const override { return states_.at(key).value; }
+  const StateManifold& manifold(StateKey key) const override { return states_.at(key).manifold; }
   GpsNanos time(StateKey key) const override { return states_.at(key).time; }
   std::vector<StateKey> activeKeys() const override;
   StateKey newestKey() const override;
@@ -101,7 +103,8 @@ class IncrementalSmoother final : public Smoother {
   struct StateRecord {
     GpsNanos time = 0;
     VecX lin;            // linearisation point of its factors
-    VecX value;          // the estimate: lin plus the solution at its positions
+    VecX value;          // the estimate: lin (+) the solution at its positions (the tangent at lin)
+    StateManifold manifold;
     long position = -1;  // first position in the factorisation, -1 while not laid out
     bool fresh = true;   // added since the last update, not placed yet
     std::vector<FactorId> factors;       // active factors on it
@@ -119,6 +122,7 @@ class IncrementalSmoother final : public Smoother {
     StateKey key;
     GpsNanos time;
     VecX value;
+    StateManifold manifold;
     std::vector<FactorPtr> consumed;  // the factors that touched the state
     FactorPtr prior;                  // the marginal prior they became (may be null)
   };
@@ -132,6 +136,8 @@ class IncrementalSmoother final : public Smoother {
   bool weightMoved(const FactorRecord& record, const RobustWeighting& now) const;
   std::vector<const VecX*> valuesOf(const Factor& f) const;
   void refreshReach(const StateRecord& s);
+  // A state record at its initial value; throws std::invalid_argument for a bad value or manifold.
+  static StateRecord makeRecord(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold, bool fresh);
   int expectedDepartures(const std::vector<StateKey>& layout) const;
 
   void restoreFitting(SmootherSummary& summary);
@@ -146,6 +152,11 @@ class IncrementalSmoother final : public Smoother {
   // One step of graduated non-convexity: narrows every widened loss and adds its factor to ids.
   void narrowWidenedLosses(std::set<FactorId>& ids);
   long refreshValues(long low, std::vector<StateRecord*>& changed, std::vector<VecX>& before);
+  // Records s as moved by the last solve (its value before it in `before`).
+  static void noteChanged(StateRecord& s, std::vector<StateRecord*>& changed, std::vector<VecX>& before);
+  // s = lin (+) step for a state with rotation blocks.
+  static void refreshOnManifold(StateRecord& s, const double* step, std::vector<StateRecord*>& changed,
+                                std::vector<VecX>& before);
   bool stepLowersCost(const std::vector<FactorId>& ids, const std::unordered_map<const StateRecord*, VecX>& before) const;
   bool acceptOrDamp(const std::vector<StateRecord*>& relin, const std::vector<StateRecord*>& changed,
                     const std::vector<VecX>& before, double& lambda, SmootherSummary& summary);

@@ -9,7 +9,8 @@
 namespace canyon {
 
 FactorPtr schurMarginal(StateKey eliminated, const std::vector<ConsumedRows>& rows,
-                        const std::function<const VecX&(StateKey)>& point) {
+                        const std::function<const VecX&(StateKey)>& point,
+                        const std::function<const StateManifold&(StateKey)>& manifold) {
   std::map<StateKey, int> dims;
   for (const ConsumedRows& r : rows)
     for (size_t k = 0; k < r.keys->size(); ++k) dims[(*r.keys)[k]] = static_cast<int>(r.lin->jacobians[k].cols());
@@ -40,8 +41,12 @@ FactorPtr schurMarginal(StateKey eliminated, const std::vector<ConsumedRows>& ro
   const MatX schur = h.bottomRightCorner(n - d, n - d) - h_no * ldlt.solve(h_no.transpose());
   const VecX gradient = b.tail(n - d) - h_no * ldlt.solve(b.head(d));
   std::vector<VecX> x0;
-  for (StateKey k : neighbors) x0.push_back(point(k));
-  return std::make_shared<MarginalPriorFactor>(neighbors, x0, schur, gradient);
+  std::vector<StateManifold> manifolds;
+  for (StateKey k : neighbors) {
+    x0.push_back(point(k));
+    if (manifold) manifolds.push_back(manifold(k));
+  }
+  return std::make_shared<MarginalPriorFactor>(neighbors, x0, schur, gradient, std::move(manifolds));
 }
 
 }  // namespace canyon

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/core/factor.h"
+#include "solver/core/state_manifold.h"
 
 namespace canyon {
 
@@ -17,8 +18,10 @@ struct ConsumedRows {
 };
 
 // nullptr when the rows reach no other state. `point(key)` gives each other state's
-// linearisation point.
+// linearisation point and `manifold(key)` its manifold, on whose tangent the rows were formed
+// (none given: all Euclidean).
 FactorPtr schurMarginal(StateKey eliminated, const std::vector<ConsumedRows>& rows,
-                        const std::function<const VecX&(StateKey)>& point);
+                        const std::function<const VecX&(StateKey)>& point,
+                        const std::function<const StateManifold&(StateKey)>& manifold = {});
 
 }  // namespace canyon

@@ -54,8 +54,9 @@ struct CeresWindowSmoother::Entry {
 CeresWindowSmoother::CeresWindowSmoother(CeresPeerOptions options) : Smoother(options.window), options_(options) {}
 CeresWindowSmoother::~CeresWindowSmoother() = default;
 
-void CeresWindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial) {
+void CeresWindowSmoother::addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold) {
   if (!states_.empty() && key <= states_.rbegin()->first) throw std::invalid_argument("states must come in key order");
+  if (!manifold.euclidean()) throw std::invalid_argument("the Ceres peer smoother takes Euclidean states only");
   states_[key] = Slot{time, initial};
 }
 

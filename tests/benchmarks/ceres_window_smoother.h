@@ -26,11 +26,14 @@ class CeresWindowSmoother final : public Smoother {
   explicit CeresWindowSmoother(CeresPeerOptions options);
   ~CeresWindowSmoother() override;
 
-  void addState(StateKey key, GpsNanos time, const VecX& initial) override;
+  // Euclidean states only (the peer adds Ceres' parameters as plain vectors): a manifold with
+  // rotation blocks throws std::invalid_argument.
+  void addState(StateKey key, GpsNanos time, const VecX& initial, StateManifold manifold = {}) override;
   void addFactor(FactorPtr factor) override;
   SmootherSummary update() override;
   bool isActive(StateKey key) const override { return states_.count(key) > 0; }
   const VecX& value(StateKey key) const override { return states_.at(key).value; }
+  const StateManifold& manifold(StateKey) const override { return euclidean_; }
   GpsNanos time(StateKey key) const override { return states_.at(key).time; }
   std::vector<StateKey> activeKeys() const override;
   StateKey newestKey() const override { return states_.rbegin()->first; }
@@ -52,6 +55,7 @@ class CeresWindowSmoother final : public Smoother {
   std::map<StateKey, Slot> states_;
   std::vector<std::unique_ptr<Entry>> factors_;
   std::vector<DepartedState> departed_;
+  StateManifold euclidean_;
 };
 
 }  // namespace canyon::bench

@@ -1,7 +1,7 @@
 // Both smoothers on strapdown INS graphs (ins_test_graphs.h): the incremental smoother equals
 // the reference at every epoch through window changes and a late state (LC, both linear paths),
 // the estimate converges to the truth (LC and TC), and the updates are retractions (one step
-// lands exactly on a rotation near pi, which x += dx would miss).
+// lands exactly on a rotation near pi, which x += dx misses).
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -150,7 +150,7 @@ TEST(InsSmoother, ConvergesToTheTruthWithinItsOwnSigmas) {
 // A rotation near pi: a prior on the attitude alone, the state started 0.1 rad away across the
 // wrap of the rotation vector (|phi| = pi - 0.05 at the mean, pi + 0.05 at the start, whose
 // rotation vector therefore points the other way). One Gauss-Newton step on the tangent lands on
-// the mean exactly; x += dx would leave it about 2 pi off in the rotation vector.
+// the mean exactly; x += dx misses it by 0.02 rad (measured), in both smoothers.
 TEST(InsSmoother, OneStepLandsOnARotationNearPi) {
   const StateManifold m = StateManifold::withRotationsAt({0});
   const Vec3 axis = Vec3(1, 2, -2).normalized();

@@ -148,7 +148,9 @@ TEST_F(RecordTest, RestartWithAppendContinuesWithoutDuplicatesAndWithoutItIsRefu
   // The restarted recorder receives the last status again (TRANSIENT_LOCAL): it must not repeat it.
   auto second = startRecorder({"--append"}, "second");
   publishEpochs(2, 4);  // epoch 2 again, as a server that re-sends would
-  ASSERT_TRUE(server_->waitForAcks(10s));
+  // Up to 30 s: a reader of the recorders that went before may count as matched until its
+  // participant's lease (10 s) expires, and a reliable writer waits for its acks too.
+  ASSERT_TRUE(server_->waitForAcks(30s));
   second->signal(SIGTERM);
   ASSERT_EQ(second->wait(20s).value_or(-1), 0) << second->err();
   EXPECT_NE(second->err().find("duplicates skipped"), std::string::npos);

@@ -1,9 +1,9 @@
 // Odometry over DDS: a drive streamed with its odometry gives, for every estimator and epoch, the
-// offline runner's estimates with the same odometry (within 0.5 m: see below), which differ from
+// offline runner's estimates with the same odometry, which differ from
 // the estimates without it; a bad odometry sample gets its Diagnostic on the odometry topic, and
-// the Status counts the samples. Not bit for bit: the aligner knows a vehicle sends odometry only
-// from its first sample, so when the first samples reach the server after the IMU has moved past
-// them they are refused as late, and the first epochs miss them (a known limitation).
+// the Status counts the samples. The aligner knows a vehicle sends odometry only from its first
+// sample (a known limitation, docs/server.md), so the test lets the server see that sample before
+// the first epoch. The positions are compared within 0.5 m.
 #include <gtest/gtest.h>
 
 #include "solver/window.h"
@@ -49,9 +49,24 @@ TEST_F(Odometry, ServerUsesOdometryAsTheOfflineRunnerDoesAndDiagnosesBadSamples)
               bad_odometry.waitForMatch(20s));
   LogStreamer streamer(participant(), qos(), streamOptions(kVehicle));
   ASSERT_TRUE(streamer.waitForServer());
-  const StreamReport report = streamer.stream(records);
+  // The aligner knows that a vehicle sends odometry from its first sample on (docs/server.md), and
+  // topics are not ordered among themselves: the drive up to its first odometry sample goes first,
+  // the rest once the server has counted that sample, so no epoch leaves before the stream is known.
+  const auto first_odometry = std::find_if(records.begin(), records.end(), [](const LogRecord& r) {
+    return std::holds_alternative<OdometrySample>(r);
+  });
+  const std::vector<LogRecord> head(records.begin(), first_odometry + 1), rest(first_odometry + 1, records.end());
+  for (const LogRecord& r : head)
+    ASSERT_TRUE(std::holds_alternative<ImuSample>(r) || std::holds_alternative<OdometrySample>(r))
+        << "the drive has a GNSS epoch before its first odometry sample";
+  const StreamReport head_report = streamer.stream(head);
+  ASSERT_TRUE(head_report.error.empty()) << head_report.error;
+  ASSERT_FALSE(collect<canyon_v1_Status>(
+                   status, [&](const auto& all) { return !all.empty() && all.back().odometry.received >= 1; }, 15s)
+                   .empty());
+  const StreamReport report = streamer.stream(rest);
   ASSERT_TRUE(report.all_acknowledged) << report.error;
-  EXPECT_EQ(report.odometry_sent, odometry_samples);
+  EXPECT_EQ(head_report.odometry_sent + report.odometry_sent, odometry_samples);
 
   // After the stream: a sample stating no speed uncertainty, on its own writer (seq 0).
   OdometrySample bad = std::get<OdometrySample>(*std::find_if(

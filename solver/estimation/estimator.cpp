@@ -9,6 +9,7 @@
 #include "solver/estimation/ekf_estimator.h"
 #include "solver/estimation/fgo_estimator.h"
 #include "solver/factors/non_holonomic_factor.h"
+#include "solver/factors/imu_preintegration_factor.h"
 #include "solver/factors/odometry_speed_factor.h"
 #include "solver/factors/position_fix_factor.h"
 #include "solver/factors/pseudorange_factor.h"
@@ -69,7 +70,7 @@ int Estimator::stateDimension() const {
 
 StateManifold Estimator::stateManifold() const {
   if (!strapdown()) return {};
-  return StateManifold::withRotationsAt({StateLayout::attitudeIndex(coupling())});
+  return insStateManifold(coupling());
 }
 
 std::optional<AntennaOffset> Estimator::antennaOffset() const {

@@ -23,7 +23,9 @@ if(CANYON_FUZZ)
     message(FATAL_ERROR "CANYON_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   # Every library the targets link is instrumented for coverage and checked by the sanitizers.
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -O1 -gline-tables-only)
+  # Unoptimised by default, which halves the compile time of the estimators the targets link but
+  # never run; tests/fuzz/CMakeLists.txt optimises the decoders they fuzz (-O1).
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -O0 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -52,6 +52,20 @@ if(CANYON_FUZZ)
   add_custom_target(canyon-fuzzers DEPENDS canyon-fuzz-seeds)
 endif()
 
+# The code the targets fuzz runs optimised, as it does in use (everything else is built -O0, see
+# the top-level CMakeLists.txt): the decoders' libraries and the two decoders inside larger ones.
+if(CANYON_FUZZ)
+  foreach(decoder canyon_gnss canyon_log canyon_adapters canyon_sim canyon_wire_conversions canyon_record)
+    if(TARGET ${decoder})
+      target_compile_options(${decoder} PRIVATE -O1)
+    endif()
+  endforeach()
+  set_source_files_properties(${CANYON_SOURCE_DIR}/solver/core/estimator_options.cpp
+                              DIRECTORY ${CANYON_SOURCE_DIR}/solver PROPERTIES COMPILE_OPTIONS -O1)
+  set_source_files_properties(${CANYON_SOURCE_DIR}/server/journal.cpp
+                              DIRECTORY ${CANYON_SOURCE_DIR}/server PROPERTIES COMPILE_OPTIONS -O1)
+endif()
+
 canyon_fuzz_target(log_reader LIBRARIES canyon::log SEEDS ${CANYON_SOURCE_DIR}/tests/data/bad_logs)
 canyon_fuzz_target(ubx_decoder LIBRARIES canyon_adapters SEEDS ${CANYON_FUZZ_SEED_DIR}/ubx_decoder)
 canyon_fuzz_target(rinex_reader LIBRARIES canyon_adapters SEEDS ${CANYON_FUZZ_SEED_DIR}/rinex_reader)

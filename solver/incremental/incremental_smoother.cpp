@@ -669,6 +669,12 @@ bool IncrementalSmoother::acceptOrDamp(const std::vector<StateRecord*>& relin, c
     for (size_t i = 0; i < moved.size(); ++i) start.emplace(moved[i], moved_before[i]);  // no-op if known
     if (stepLowersCost(ids, start)) {
       restoreUndamped(summary);
+      // Accepted: the next damping starts at a tenth of this lambda (its first try is this one
+      // again), as after any accepted step. Kept here, each iteration of a nonlinear epoch damped
+      // ten times more and moved ten times less than the one before, until lambda passed 1e8 and
+      // the update stopped unconverged (TC strapdown: the attitude's pull on position through
+      // the preintegration).
+      lambda = std::max(lambda / 10, options_.initial_lambda);
       return true;
     }
     // The next trial's rows outweigh these tenfold: what their downdate leaves behind is lost in them.

@@ -1,5 +1,5 @@
 // Both smoothers on strapdown INS graphs (ins_test_graphs.h): the incremental smoother equals
-// the reference at every epoch through window changes and a late state (LC, both linear paths),
+// the reference at every epoch through window changes and a late state (LC and TC, both linear paths),
 // the estimate converges to the truth (LC and TC), and the updates are retractions (one step
 // lands exactly on a rotation near pi, which x += dx misses).
 #include <gtest/gtest.h>
@@ -77,6 +77,8 @@ TEST_P(InsIncrementalMatchesReference, AtEveryEpochThroughWindowChangesAndALateS
     const SmootherSummary a = reference.update();
     const SmootherSummary b = incremental.update();
     ASSERT_TRUE(a.error.empty() && b.error.empty()) << a.error << b.error;
+    // Converged, not stopped by its iteration limit or by damping that no longer moves it.
+    EXPECT_TRUE(b.converged()) << "epoch " << k << ": " << b.briefReport();
     EXPECT_EQ(a.marginalized, b.marginalized) << "epoch " << k;
     EXPECT_EQ(a.restored, b.restored) << "epoch " << k;
     marginalized += b.marginalized;
@@ -98,10 +100,10 @@ TEST_P(InsIncrementalMatchesReference, AtEveryEpochThroughWindowChangesAndALateS
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, InsIncrementalMatchesReference,
-                         // TC is not here yet: on the TC strapdown graph the incremental smoother
-                         // stops at its iteration limit on some epochs where the reference converges.
                          ::testing::Values(Case{Coupling::Loose, LinearSolverKind::Cholesky},
-                                           Case{Coupling::Loose, LinearSolverKind::QR}),
+                                           Case{Coupling::Loose, LinearSolverKind::QR},
+                                           Case{Coupling::Tight, LinearSolverKind::Cholesky},
+                                           Case{Coupling::Tight, LinearSolverKind::QR}),
                          [](const auto& info) {
                            return std::string(couplingName(info.param.coupling)) +
                                   (info.param.solver == LinearSolverKind::QR ? "QR" : "Cholesky");

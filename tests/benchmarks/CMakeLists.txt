@@ -17,7 +17,7 @@ if(NOT benchmark_FOUND OR NOT Ceres_FOUND)
 endif()
 
 add_library(canyon_bench_support STATIC
-  tc_problem.cpp bench_scenario.cpp ceres_window_smoother.cpp smoother_runs.cpp)
+  tc_problem.cpp bench_scenario.cpp ceres_window_smoother.cpp smoother_runs.cpp strapdown_runs.cpp)
 target_link_libraries(canyon_bench_support PUBLIC canyon::evaluation canyon_sim Ceres::ceres)
 target_compile_definitions(canyon_bench_support PRIVATE CANYON_SOURCE_DIR="${CANYON_SOURCE_DIR}")
 # The Schur marginal of the incremental smoother gives the Ceres peer the identical prior.

@@ -16,6 +16,7 @@
 
 #include "bench_scenario.h"
 #include "smoother_runs.h"
+#include "strapdown_runs.h"
 
 namespace canyon::bench {
 namespace {
@@ -48,6 +49,7 @@ struct RunOptions {
   double wildfire_threshold = std::nan("");  // NaN: the configured one
   bool robust = false;               // the robust-update cases instead of the solver comparison
   bool ublox = false;                // issue 15's problem shape beside the 1 Hz case
+  bool strapdown = false;            // issue 12's strapdown INS state at a 30 s window
 };
 
 // The robust update at a 30 s window: GPS and BeiDou, the open-sky drive at 1 Hz (about 23
@@ -134,7 +136,44 @@ int runUblox(const RunOptions& ro) {
   return 0;
 }
 
+// Issue 12's strapdown INS state: 1 Hz states with canyon-sim's 100 Hz raw IMU preintegrated
+// between them, LC (position fixes) and TC (pseudoranges), a 30 s window, both incremental paths:
+// the update, the strapdown interval (strapdownInterval(): preintegration, random walks, the
+// predicted state) and the preintegration alone, each p50 / p99 over the epochs after the window filled.
+int runStrapdown(const RunOptions& ro) {
+  const double window = 30, duration = ro.quick ? 60 : std::min(ro.duration_s, 300.0);
+  std::vector<Solver> solvers;
+  for (Solver s : {Solver::IncrementalCholesky, Solver::IncrementalQr})
+    if (ro.solvers.empty() || std::find(ro.solvers.begin(), ro.solvers.end(), solverName(s)) != ro.solvers.end())
+      solvers.push_back(s);
+  std::printf("canyon-bench-smoother --strapdown: strapdown INS state, canyon-sim's raw IMU, %g s drive, 1 Hz states, "
+              "%g s window; load average %s\n", duration, window, loadAverage().c_str());
+  std::printf("ms of thread CPU time over the epochs after the window has filled: the update (update() and reading "
+              "the newest estimate), the strapdown interval, the preintegration alone\n\n");
+  std::printf("%-6s %-22s %5s %5s %9s %9s %9s %8s %8s %12s %9s %7s %12s %12s %12s\n", "layout", "solver", "dim", "imu",
+              "p50", "p99", "max", "iter p50", "iter max", "unconverged", "relin p50", "refact", "interval p50",
+              "interval p99", "preint p50");
+  bool met = true;
+  for (Coupling c : {Coupling::Loose, Coupling::Tight})
+    for (Solver s : solvers) {
+      const StrapdownTimes t = replayStrapdown(c, s, window, duration);
+      const size_t from = static_cast<size_t>(window);
+      const Percentiles u = percentiles(t.update_s, from), it = percentiles(t.iterations, from);
+      const Percentiles in = percentiles(t.interval_s, from), pre = percentiles(t.preintegration_s, from);
+      std::printf("%-6s %-22s %5d %5d %9.3f %9.3f %9.3f %8.0f %8.0f %12d %9.0f %7d %12.3f %12.3f %12.3f\n",
+                  std::string(couplingName(c)).c_str(), solverName(s).c_str(), t.state_dimension,
+                  t.imu_samples_per_interval, u.p50 * 1e3, u.p99 * 1e3, u.max * 1e3, it.p50, it.max, t.unconverged,
+                  percentiles(t.relinearized, from).p50, t.refactorizations, in.p50 * 1e3, in.p99 * 1e3,
+                  pre.p50 * 1e3);
+      std::fflush(stdout);
+      met &= u.p50 <= 0.3e-3 && u.p99 <= 1e-3;
+    }
+  if (!ro.quick) std::printf("\ntarget, update: p50 <= 0.3 ms and p99 <= 1 ms per epoch: %s\n", met ? "met" : "MISSED");
+  return 0;
+}
+
 int run(const RunOptions& ro) {
+  if (ro.strapdown) return runStrapdown(ro);
   if (ro.robust) return runRobust(ro);
   if (ro.ublox) return runUblox(ro);
   const bool quick = ro.quick;
@@ -242,6 +281,8 @@ int main(int argc, char** argv) {
   app.add_flag("--ublox", o.ublox,
                "issue 15's shape (5 Hz, GPS + GLONASS, no IMU) beside the 1 Hz case, windows 1 5 10 30 batch; "
                "with --robust: only the robust cases of that shape");
+  app.add_flag("--strapdown", o.strapdown,
+               "issue 12's strapdown INS state (raw 100 Hz IMU, LC and TC) at a 30 s window, both incremental paths");
   bool no_whole_log = false;
   app.add_flag("--no-whole-log", no_whole_log, "skip the 1-hour batch run");
   CLI11_PARSE(app, argc, argv);

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <string>
 
@@ -19,12 +18,6 @@ namespace {
 const TcProblem& problem() {
   static const TcProblem p = openSkyProblem(900);
   return p;
-}
-
-double cpuNow() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 void updateBenchmark(benchmark::State& state, Solver solver, double window) {
@@ -44,10 +37,10 @@ void updateBenchmark(benchmark::State& state, Solver solver, double window) {
       break;
     }
     addEpoch(*smoother, p.epochs[next++]);
-    const double t0 = cpuNow();
+    const double t0 = threadCpuSeconds();
     smoother->update();
     benchmark::DoNotOptimize(smoother->value(smoother->newestKey()).data());
-    const double t1 = cpuNow();
+    const double t1 = threadCpuSeconds();
     smoother->takeDeparted();
     state.SetIterationTime(t1 - t0);
     times.push_back(t1 - t0);

@@ -11,15 +11,11 @@
 #include "solver/incremental/incremental_smoother.h"
 
 namespace canyon::bench {
-namespace {
-
 double threadCpuSeconds() {
   timespec t;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
-
-}  // namespace
 
 std::string solverName(Solver s) {
   switch (s) {

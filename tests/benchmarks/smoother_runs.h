@@ -16,6 +16,9 @@ namespace canyon::bench {
 enum class Solver { IncrementalCholesky, IncrementalQr, Reference, Ceres };
 constexpr Solver kAllSolvers[] = {Solver::IncrementalCholesky, Solver::IncrementalQr, Solver::Reference, Solver::Ceres};
 
+// This thread's CPU time, s: what the tables report.
+double threadCpuSeconds();
+
 std::string solverName(Solver s);  // "incremental-cholesky", "incremental-qr", "reference", "ceres"
 std::unique_ptr<Smoother> makeSolver(Solver s, double window_s, const EstimatorOptions& options);
 

@@ -14,6 +14,7 @@
 #include "idl/conversions/measurements.h"
 #include "idl/conversions/refusal_code.h"
 #include "idl/conversions/window.h"
+#include "idl/participant_security.h"
 #include "server/control_wire.h"
 #include "server/estimator_codes.h"
 #include "server/memory_usage.h"
@@ -97,6 +98,7 @@ Server::~Server() = default;
 void Server::run(const std::atomic<bool>& stop) {
   spdlog::info("serving on DDS domain {}{} as '{}'", options_.domain,
                options_.partition.empty() ? std::string() : ", partition '" + options_.partition + "'", server_id_);
+  spdlog::info("DDS: {}", describeParticipantSecurity(participantSecurity(participant_.handle())));
   while (!stop.load()) {
     waitset_.waitUntil(waitDeadline(Clock::now()));
     pump(false);

@@ -109,7 +109,12 @@ OrRefusal<ControlOrder> controlFromJournal(const std::string& body) {
 
 OrRefusal<JournalEntry> journalEntryFromRow(std::int64_t kind, std::uint64_t seq, const std::string& body,
                                             const std::string& row_name) {
-  if (kind == kPublished) return JournalEntry{PublishedMark{}};
+  if (kind == kPublished) {
+    if (body.empty()) return JournalEntry{PublishedMark{}};
+    OrRefusal<InputTally> tally = tallyFromBody(body);
+    if (!tally) return damaged("published mark: " + tally.reason());
+    return JournalEntry{PublishedMark{*tally}};
+  }
   if (kind == kControl) {
     const OrRefusal<ControlOrder> order = controlFromJournal(body);
     if (!order) return order.refusal();
@@ -205,7 +210,9 @@ void Journal::append(const std::string& vehicle, const ControlOrder& order) {
   insert(vehicle, kControl, 0, 0, journalBody(order));
 }
 
-void Journal::markPublished(const std::string& vehicle) { insert(vehicle, kPublished, 0, 0, ""); }
+void Journal::markPublished(const std::string& vehicle, const InputTally& tally) {
+  insert(vehicle, kPublished, 0, 0, tallyBody(tally));
+}
 
 void Journal::compact() {
   const GpsNanos keep = fromSeconds(options_.retention_s);

@@ -4,7 +4,8 @@
 //
 // What: each sample the time aligner released to the estimators (IMU, odometry, pseudorange epoch,
 // position fix, with the seq it carried), each state-changing control order (set-window, enable, disable,
-// reset), and after each step's outputs were published a "published" mark. Replaying the entries
+// reset), and after each step's outputs were published a "published" mark (with the Status
+// counters the samples do not give, server/input_tally.h). Replaying the entries
 // in order through VehicleSession::replay gives, bit for bit, the estimators of the uninterrupted
 // run (the aligner's wall-clock decisions are already made: the journal holds their result).
 // Samples the aligner still held were not processed and not acknowledged: the client sends them
@@ -31,13 +32,17 @@
 #include <vector>
 
 #include "server/control_order.h"
+#include "server/input_tally.h"
 #include "server/time_aligner.h"
 #include "solver/or_refusal.h"
 
 namespace canyon {
 
-// The outputs of every entry up to this one were published.
-struct PublishedMark {};
+// The outputs of every entry up to this one were published; the Status counters that the
+// journal's samples do not give were these (none in marks written before they were journaled).
+struct PublishedMark {
+  std::optional<InputTally> tally;
+};
 
 using JournalEntry = std::variant<SequencedImu, GnssEpoch, ControlOrder, PublishedMark, SequencedOdometry>;
 
@@ -56,7 +61,7 @@ class Journal {
 
   void append(const std::string& vehicle, const AlignedSample& sample);
   void append(const std::string& vehicle, const ControlOrder& order);
-  void markPublished(const std::string& vehicle);
+  void markPublished(const std::string& vehicle, const InputTally& tally);
   // Ends the open transaction (if any), after deleting a bounded batch of expired rows.
   void commit();
   // Deletes every row of `vehicle` (its drive ended cleanly: nothing to rebuild). Commits.

@@ -169,6 +169,7 @@ void Server::rebuildFromJournal() {
     std::size_t published_through = 0;  // entries before this index had their outputs published
     for (std::size_t i = 0; i < contents.entries.size(); ++i)
       if (std::holds_alternative<PublishedMark>(contents.entries[i])) published_through = i + 1;
+    restoreCounts(v, contents, published_through);
     std::size_t republished = 0;
     for (std::size_t i = 0; i < contents.entries.size(); ++i) {
       const SessionStep step = v.session.replay(contents.entries[i]);
@@ -185,13 +186,37 @@ void Server::rebuildFromJournal() {
   }
 }
 
+void Server::restoreCounts(Vehicle& v, const JournalContents& contents, std::size_t published_through) {
+  // Rejections of entries after the mark are counted again as they are republished.
+  if (published_through > 0)
+    if (const auto& tally = std::get<PublishedMark>(contents.entries[published_through - 1]).tally) {
+      auto restore = [](TopicCounts& c, const TopicTally& t) {
+        c.rejected = t.rejected;
+        c.unjournaled = t.unjournaled;
+        c.lost_before = t.lost;
+        c.received_before = t.unjournaled;  // the journaled samples are added below
+      };
+      restore(v.imu, tally->imu);
+      restore(v.epochs, tally->epochs);
+      restore(v.fixes, tally->fixes);
+      restore(v.odometry, tally->odometry);
+    }
+  for (const JournalEntry& entry : contents.entries) {
+    if (std::holds_alternative<SequencedImu>(entry)) ++v.imu.received_before;
+    if (std::holds_alternative<SequencedOdometry>(entry)) ++v.odometry.received_before;
+    if (const auto* epoch = std::get_if<GnssEpoch>(&entry))
+      ++(epoch->source() == GnssSource::Pseudoranges ? v.epochs : v.fixes).received_before;
+  }
+}
+
 void Server::commitJournal() {
   if (journal_) journal_->commit();
 }
 
 void Server::markPublished(const Vehicle& v) {
   if (!journal_) return;
-  journal_->markPublished(v.session.id());
+  auto tally = [](const TopicCounts& c) { return TopicTally{c.rejected, c.lost(), c.unjournaled}; };
+  journal_->markPublished(v.session.id(), InputTally{tally(v.imu), tally(v.epochs), tally(v.fixes), tally(v.odometry)});
   journal_->commit();
 }
 
@@ -239,6 +264,7 @@ bool Server::takeInput(Reader<Sample>& reader, std::size_t max_samples, const ch
     }
     if (v && (!decoded || refused)) {
       ++(v->*counts).rejected;
+      ++(v->*counts).unjournaled;
       if (acked_as) acknowledge(*v, *acked_as, s.seq, s.time_ns, false);
     }
   }
@@ -398,9 +424,9 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
       e.latency_p99_us = states[i].latency_p99_s * 1e6;
     }
     auto counts = [](canyon_v1_TopicCounts& out, const TopicCounts& in) {
-      out.received = in.loss.received();
+      out.received = in.received();
       out.rejected = in.rejected;
-      out.lost = in.loss.lost();
+      out.lost = in.lost();
     };
     counts(status->imu, v->imu);
     counts(status->pseudorange_epoch, v->epochs);

@@ -58,6 +58,11 @@ class Server {
   struct TopicCounts {
     LossCounter loss;
     std::uint64_t rejected = 0;
+    std::uint64_t unjournaled = 0;  // of the rejected: refused on arrival, so not in the journal
+    // Counted before a restart (rebuilt from the journal; see server/input_tally.h).
+    std::uint64_t received_before = 0, lost_before = 0;
+    std::uint64_t received() const { return received_before + loss.received(); }
+    std::uint64_t lost() const { return lost_before + loss.lost(); }
   };
   struct Vehicle;  // session, counters and output sequence numbers of one vehicle id
   using Clock = std::chrono::steady_clock;
@@ -80,6 +85,8 @@ class Server {
   // The journal's open transaction ends before the outputs that reveal it are published.
   void commitJournal();
   void markPublished(const Vehicle& v);
+  // The Status counters continue from the journal's newest mark and the samples it holds.
+  void restoreCounts(Vehicle& v, const JournalContents& contents, std::size_t published_through);
   void publish(Vehicle& v, const SessionStep& step);
   // A FinalState for every state of windows that stopped (disable, reset, shutdown).
   void publishRetired(Vehicle& v, const std::vector<RetiredWindow>& retired);

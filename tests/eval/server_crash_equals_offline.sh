@@ -3,7 +3,8 @@
 # rebuilds the vehicle, canyon-replay --resume continues after the newest epoch it holds, and the
 # recording (one canyon-record across both servers) holds every real-time and final row of
 # canyon-offline's run on the same log exactly once and equal to the last bit. A clean stop then
-# empties the journal (the drive ended: nothing to rebuild).
+# empties the journal (the drive ended: nothing to rebuild). The Status counters continue from the
+# journal: the last status counts every sample of the log once.
 # usage: server_crash_equals_offline.sh BUILD_DIR WORK_DIR DOMAIN ($CANYON_EVAL_DOMAIN + 1 overrides DOMAIN)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -61,6 +62,12 @@ grep -q " 0 estimates missed" record.log || fail "the recorder counted lost esti
   fail "the recording across the crash differs from canyon-offline's"
 "${check[@]}" epochs recording car-crash offline realtime final >&2 ||
   fail "an epoch is missing or recorded twice across the crash"
+# The Status counters continue across the restart: the last status counts every sample of the log
+# as taken once (received minus refused duplicates: the resumed replay sends again the IMU since the
+# newest epoch the server held and that epoch's successor, at most two epochs' worth).
+resent_at_most=$(( 2 * $(grep -c '^IMU' sim.log) / epochs + 4 ))
+"${check[@]}" accepted recording car-crash sim.log "$resent_at_most" >&2 ||
+  fail "the Status counters after the restart do not count every sample of the log once"
 python3 - journal.db <<'PY' || fail "the journal still holds rows after the clean stop"
 import sqlite3, sys
 sys.exit(0 if sqlite3.connect(sys.argv[1]).execute("select count(*) from journal").fetchone()[0] == 0 else 1)

@@ -47,7 +47,7 @@ bool sameBits(const canyon::JournalEntry& a, const canyon::JournalEntry& b) {
     const double a = x->window->seconds(), b = y.window->seconds();
     return x->window->isBatch() == y.window->isBatch() && std::memcmp(&a, &b, sizeof(double)) == 0;
   }
-  return true;  // PublishedMark
+  return std::get<canyon::PublishedMark>(a).tally == std::get<canyon::PublishedMark>(b).tally;
 }
 
 }  // namespace
@@ -70,6 +70,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     again = canyon::journalBody(canyon::AlignedSample{*epoch});
   } else if (const auto* odometry = std::get_if<canyon::SequencedOdometry>(&*entry)) {
     again = canyon::journalBody(canyon::AlignedSample{*odometry});
+  } else if (const auto& tally = std::get<canyon::PublishedMark>(*entry).tally) {
+    again = canyon::tallyBody(*tally);
   } else {
     return 0;
   }

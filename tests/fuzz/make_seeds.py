@@ -89,6 +89,7 @@ def journal_seeds():
         "batch": (3, "set-window all inf"),
         "reset": (3, "reset all 0"),
         "published": (4, ""),
+        "published_counters": (4, "imu 3 0 3 epochs 1 0 0 fixes 0 0 0 odometry 0 2 0"),
         "odometry": (5, "ODOM 1330840800005000000 8.25 0.0125 0.01 0.0004\n"),
     }
     return {name: bytes([kind]) + text.encode() for name, (kind, text) in rows.items()}

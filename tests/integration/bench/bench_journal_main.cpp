@@ -57,7 +57,7 @@ void journalStep(benchmark::State& state, JournalSync sync) {
       }
       journal.append("car", epochAt(t));
       journal.commit();
-      journal.markPublished("car");
+      journal.markPublished("car", InputTally{});
       journal.commit();
     }
     state.SetItemsProcessed(state.iterations() * 101);

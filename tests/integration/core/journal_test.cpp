@@ -81,6 +81,7 @@ TEST_F(JournalTest, EveryKindOfEntryReadsBackBitForBitAfterAReopen) {
   const ControlOrder window{ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(7.25)};
   const ControlOrder batch{ControlCommand::SetWindow, std::nullopt, Window::batch()};
   const ControlOrder reset{ControlCommand::Reset, EstimatorKind::EkfLc, std::nullopt};
+  const InputTally tally{{3, 1, 2}, {4, 0, 4}, {0, 0, 0}, {1ull << 40, 7, 1}};
   {
     Journal j(options());
     j.append("car 1", imuAt(1'000'000'001, 5));
@@ -89,7 +90,7 @@ TEST_F(JournalTest, EveryKindOfEntryReadsBackBitForBitAfterAReopen) {
     j.append("car 1", window);
     j.append("car 1", batch);
     j.append("car 1", reset);
-    j.markPublished("car 1");
+    j.markPublished("car 1", tally);
     j.append("other", imuAt(5, 0));
     j.commit();
   }
@@ -125,7 +126,8 @@ TEST_F(JournalTest, EveryKindOfEntryReadsBackBitForBitAfterAReopen) {
   EXPECT_FALSE(std::get<ControlOrder>(c.entries[4]).estimator);
   EXPECT_EQ(std::get<ControlOrder>(c.entries[4]).window, Window::batch());
   EXPECT_EQ(std::get<ControlOrder>(c.entries[5]).command, ControlCommand::Reset);
-  EXPECT_TRUE(std::holds_alternative<PublishedMark>(c.entries[6]));
+  ASSERT_TRUE(std::holds_alternative<PublishedMark>(c.entries[6]));
+  EXPECT_TRUE(std::get<PublishedMark>(c.entries[6]).tally == tally);
   EXPECT_EQ(j.read("other").entries.size(), 1u);
 }
 
@@ -181,7 +183,7 @@ TEST_F(JournalTest, ExpiredSamplesLeaveInBoundedBatchesAndControlOrdersStay) {
   j.commit();
   EXPECT_EQ(j.rows("car"), 32 - 5) << "one commit deletes at most compact_batch rows";
   for (int i = 0; i < 10; ++i) {
-    j.markPublished("car");
+    j.markPublished("car", InputTally{});
     j.commit();
   }
   const JournalContents c = j.read("car");
@@ -206,6 +208,25 @@ TEST_F(JournalTest, BadControlEntriesAreRefusedWithTheReason) {
   EXPECT_NE(refusedFor("set-window all -2").find("not seconds >= 0"), std::string::npos);
   EXPECT_FALSE(controlFromJournal("enable all 0")->window.has_value()) << "only set-window carries a window";
   EXPECT_THROW(journalBody(ControlOrder{ControlCommand::GetWindow, std::nullopt, std::nullopt}), std::invalid_argument);
+}
+
+TEST_F(JournalTest, BadCountersInAMarkAreRefusedWithTheReason) {
+  const auto refusedFor = [](const std::string& body) {
+    const OrRefusal<InputTally> tally = tallyFromBody(body);
+    EXPECT_FALSE(tally.ok()) << body;
+    return tally.reason();
+  };
+  const std::string good = "imu 3 1 2 epochs 0 0 0 fixes 0 0 0 odometry 0 0 0";
+  ASSERT_TRUE(tallyFromBody(good).ok());
+  EXPECT_EQ(tallyFromBody(good)->imu.unjournaled, 2u);
+  EXPECT_NE(refusedFor("imu 3 1").find("are not 'imu R L U"), std::string::npos);
+  EXPECT_NE(refusedFor("imu 3 1 4 epochs 0 0 0 fixes 0 0 0 odometry 0 0 0").find("U <= R"), std::string::npos)
+      << "more never journaled than rejected";
+  EXPECT_NE(refusedFor("imu -3 1 2 epochs 0 0 0 fixes 0 0 0 odometry 0 0 0").find("are not"), std::string::npos);
+  EXPECT_NE(refusedFor(good + " 5").find("'5' after the last"), std::string::npos);
+  EXPECT_FALSE(journalEntryFromRow(4, 0, "imu x", "row 9").ok()) << "a mark with bad counters is refused";
+  EXPECT_FALSE(std::get<PublishedMark>(*journalEntryFromRow(4, 0, "", "row 9")).tally)
+      << "a mark written before the counters were journaled has none";
 }
 
 // Feeds `records` [from, to) to `session` one step per GNSS epoch (flushing, so nothing waits).

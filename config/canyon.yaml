@@ -70,7 +70,13 @@ imu:
   vehicle_noise: {}           # per vehicle id, the keys of imu.noise that differ: {car1: {angle_random_walk: 0.1}}
 
 smoother:
-  window: batch               # seconds, or batch (unbounded)
+  window: batch               # seconds, batch (unbounded), or adaptive (chosen online within adaptive_window)
+  adaptive_window:            # window: adaptive (docs/models.md, "Adaptive window"); canyon-offline reads it
+    min_s: 5                  # the shortest window
+    max_s: 30                 # the longest (and the start)
+    step_s: 5                 # candidate lengths max_s, max_s - step_s, ..., min_s
+    recent_s: 2               # the newest epochs whose residuals are tested against the older part
+    false_alarm: 1.0e-3       # probability that residuals of one error model fail the test
   max_iterations: 10          # Gauss-Newton / Levenberg-Marquardt iterations per epoch
   levenberg_marquardt: true
   initial_lambda: 1.0e-5

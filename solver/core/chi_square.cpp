@@ -6,10 +6,9 @@
 #include <string>
 
 namespace canyon {
-namespace {
 
-// z with P(N(0,1) > z) = tail, by bisection on the complementary error function.
 double normalUpperQuantile(double tail) {
+  if (!(tail > 0 && tail < 1)) throw std::invalid_argument("normal quantile: tail probability must be in (0, 1)");
   double lo = -40, hi = 40;
   for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -18,8 +17,6 @@ double normalUpperQuantile(double tail) {
   }
   return 0.5 * (lo + hi);
 }
-
-}  // namespace
 
 double chiSquareUpperQuantile(int dof, double tail) {
   if (dof < 1) throw std::invalid_argument("chi-square quantile: " + std::to_string(dof) + " degrees of freedom");

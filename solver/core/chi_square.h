@@ -6,5 +6,7 @@
 namespace canyon {
 
 double chiSquareUpperQuantile(int dof, double tail);
+// z with P(N(0, 1) > z) = tail (bisection on erfc); tail in (0, 1).
+double normalUpperQuantile(double tail);
 
 }  // namespace canyon

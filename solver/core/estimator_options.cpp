@@ -222,6 +222,11 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
   {
     Section s(top.child("smoother"), "smoother.", source);
     const std::string window = s.text("window");
+    // An adaptive window and its adaptive_window bounds are the window policy's
+    // (solver/estimation/window_config.h): loadEstimatorConfig reads them and hands the rest here.
+    s.child("adaptive_window");
+    if (window == "adaptive")
+      s.fail("smoother.window", "adaptive is read by the window policy (canyon-offline); here: seconds >= 0 or \"batch\"");
     if (!window.empty()) {
       try {
         o.smoother.window = Window::parse(window);

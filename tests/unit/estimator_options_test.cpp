@@ -124,6 +124,9 @@ TEST(EstimatorOptions, BundledConfigEqualsTheBuiltInDefaults) {
   }
   std::set<std::string> in_file;
   leafKeys(YAML::LoadFile(path), "", in_file);
+  // The adaptive window's keys are the window policy's (tests/unit/adaptive_window_test.cpp).
+  for (auto it = in_file.begin(); it != in_file.end();)
+    it = it->rfind("smoother.adaptive_window.", 0) == 0 ? in_file.erase(it) : std::next(it);
   EXPECT_EQ(in_file, listed) << "config/canyon.yaml and the option list name different keys";
 }
 
@@ -160,6 +163,9 @@ TEST(EstimatorOptions, BadInputNamesTheKeyAndReason) {
   EXPECT_EQ(message("process: {position_sigma: abc}"), "cfg.yaml: process.position_sigma: must be a number");
   EXPECT_EQ(message("smoother: {window: -3}"),
             "cfg.yaml: smoother.window: must be a number of seconds >= 0 or \"batch\"");
+  EXPECT_EQ(message("smoother: {window: adaptive}"),
+            "cfg.yaml: smoother.window: adaptive is read by the window policy (canyon-offline); here: seconds >= 0 or "
+            "\"batch\"");
   EXPECT_EQ(message("gnss: {pseudorange_loss: {kind: tukey}}"),
             "cfg.yaml: gnss.pseudorange_loss.kind: must be none, huber, cauchy or mixture");
   EXPECT_EQ(message("gnss: {fix_loss: {kind: mixture}}"), "cfg.yaml: gnss.fix_loss.kind: must be none, huber or cauchy");

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -13,6 +14,7 @@
 
 #include "clients/offline/outage_report.h"
 #include "solver/core/estimator_options.h"
+#include "solver/estimation/window_config.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/offline_run.h"
 #include "solver/evaluation/recorded_runs.h"
@@ -20,6 +22,28 @@
 #include "solver/evaluation/update_timing.h"
 #include "solver/log/log_reader.h"
 #include "solver/window.h"
+
+namespace {
+
+// How an adaptive window moved over a run: its range, median, epochs at the shortest, changes.
+std::string adaptiveWindowReport(const canyon::EstimatorRun& run) {
+  std::vector<double> s;
+  int changes = 0;
+  for (std::size_t i = 0; i < run.windows.size(); ++i) {
+    s.push_back(run.windows[i].seconds());
+    if (i > 0 && run.windows[i] != run.windows[i - 1]) ++changes;
+  }
+  if (s.empty()) return "";
+  const double shortest = *std::min_element(s.begin(), s.end());
+  const auto at_shortest = std::count(s.begin(), s.end(), shortest);
+  std::vector<double> sorted = s;
+  std::sort(sorted.begin(), sorted.end());
+  return fmt::format("{}: window {:g}-{:g} s, median {:g} s, {} of {} epochs at {:g} s, {} changes",
+                     canyon::columnLabel(run), shortest, sorted.back(), sorted[sorted.size() / 2], at_shortest, s.size(),
+                     shortest, changes);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace canyon;
@@ -33,11 +57,12 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("-e,--estimators", estimator_names, "estimators to run: ekf-lc ekf-tc fgo-lc fgo-tc (default: all)")
       ->delimiter(',');
-  app.add_option("-w,--window", window_text, "FGO window in seconds, or 'batch' (overrides the config)");
+  app.add_option("-w,--window", window_text, "FGO window in seconds, 'batch', or 'adaptive' (within the config's "
+                 "smoother.adaptive_window bounds; overrides the config)");
   app.add_option("--window-change", window_change_texts,
-                 "EPOCH:WINDOW (seconds or batch): set the FGO window before the 0-based epoch EPOCH of each factor graph, as "
+                 "EPOCH:WINDOW (seconds, batch or adaptive): set the FGO window before the 0-based epoch EPOCH of each factor graph, as "
                  "canyon-ctl set-window does at run time (repeatable)");
-  app.add_option("--sweep", sweep_text, "FGO-TC window sweep, e.g. 1,5,10,30,batch (Fig. 8)");
+  app.add_option("--sweep", sweep_text, "FGO-TC window sweep, e.g. 1,5,10,30,batch,adaptive (Fig. 8)");
   app.add_flag("--fixed-only", fixed_only, "evaluate only against truth points marked fixed (RTK fix)");
   app.add_option("--record", record_dir,
                  "also write the run as a recording in this directory for canyon-eval (docs/recording-format.md); "
@@ -58,8 +83,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   EstimatorOptions options;
+  WindowConfig window_config;
   try {
-    if (!config_path.empty()) options = loadEstimatorOptions(config_path);
+    if (!config_path.empty()) {
+      EstimatorConfig config = loadEstimatorConfig(config_path);
+      options = std::move(config.estimator);
+      window_config = config.window;
+    }
   } catch (const std::exception& e) {
     std::cerr << "canyon-offline: " << e.what() << "\n";
     return 2;
@@ -73,7 +103,12 @@ int main(int argc, char** argv) {
       run_options.estimators.push_back(*k);
     }
   }
-  if (!window_text.empty()) {
+  // An adaptive window's bounds and test are the config's (smoother.adaptive_window).
+  const AdaptiveWindowOptions& adaptive = window_config.adaptive_window;
+  if (window_config.adaptive && window_text.empty()) run_options.adaptive_window = adaptive;
+  if (window_text == "adaptive") {
+    run_options.adaptive_window = adaptive;
+  } else if (!window_text.empty()) {
     try {
       run_options.window = Window::parse(window_text);
     } catch (const std::invalid_argument& e) {
@@ -95,19 +130,22 @@ int main(int argc, char** argv) {
       return 2;
     }
     try {
-      run_options.window_changes.push_back({epoch, Window::parse(text.substr(colon + 1))});
+      const std::string window = text.substr(colon + 1);
+      if (window == "adaptive") run_options.window_changes.push_back({epoch, Window::batch(), adaptive});
+      else run_options.window_changes.push_back({epoch, Window::parse(window), std::nullopt});
     } catch (const std::invalid_argument& e) {
       std::cerr << "canyon-offline: --window-change: '" << text << "': " << e.what() << "\n";
       return 2;
     }
   }
-  std::vector<Window> sweep;
+  std::vector<std::optional<Window>> sweep;  // none: adaptive
   if (!sweep_text.empty()) {
     std::stringstream ss(sweep_text);
     std::string item;
     while (std::getline(ss, item, ',')) {
       try {
-        sweep.push_back(Window::parse(item));
+        if (item == "adaptive") sweep.push_back(std::nullopt);
+        else sweep.push_back(Window::parse(item));
       } catch (const std::invalid_argument& e) {
         std::cerr << "canyon-offline: --sweep: " << e.what() << "\n";
         return 2;
@@ -157,6 +195,8 @@ int main(int argc, char** argv) {
   }
   for (const EstimatorRun& r : run.runs)
     if (isFactorGraph(r.kind) && !r.iterations.empty()) std::cout << iterationReport(r) << "\n";
+  for (const EstimatorRun& r : run.runs)
+    if (r.adaptive_window) std::cout << adaptiveWindowReport(r) << "\n";
   if (!smoothed.empty())
     std::cout << formatComparison("Smoothed FGO estimates (each state's final value), 2D error in ENU:", smoothed)
               << "\n";
@@ -179,13 +219,16 @@ int main(int argc, char** argv) {
 
   if (!sweep.empty()) {
     std::vector<ComparisonColumn> sweep_rt, sweep_sm;
-    for (const Window& w : sweep) {
+    for (const std::optional<Window>& w : sweep) {
       OfflineRunOptions o;
       o.estimators = {EstimatorKind::FgoTc};
-      o.window = w;
+      if (w) o.window = *w;
+      else o.adaptive_window = adaptive;
       const OfflineRun r = runOffline(log.records, options, o);
-      sweep_rt.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::RealTime, fixed_only, w.label()));
-      sweep_sm.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::Smoothed, fixed_only, w.label()));
+      const std::string label = w ? w->label() : adaptiveWindowLabel(adaptive);
+      sweep_rt.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::RealTime, fixed_only, label));
+      sweep_sm.push_back(evaluateRun(r.runs[0], r.truth, EstimateKind::Smoothed, fixed_only, label));
+      if (!w) std::cout << adaptiveWindowReport(r.runs[0]) << "\n";
     }
     std::cout << formatComparison("FGO-TC window sweep, real-time estimates:", sweep_rt) << "\n";
     std::cout << formatComparison("FGO-TC window sweep, smoothed estimates:", sweep_sm) << "\n";

@@ -2,13 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace canyon {
 
 std::string columnLabel(const EstimatorRun& run) {
   std::string label(estimatorName(run.kind));
-  if (run.window) label += " " + run.window->label();
+  if (run.adaptive_window) label += " " + adaptiveWindowLabel(*run.adaptive_window);
+  else if (run.window) label += " " + run.window->label();
   return label;
 }
 
@@ -26,14 +28,17 @@ ComparisonColumn evaluateRun(const EstimatorRun& run, const std::vector<GroundTr
 }
 
 std::string formatComparison(const std::string& title, const std::vector<ComparisonColumn>& columns) {
-  constexpr int kLabel = 14, kCell = 14;
+  constexpr int kLabel = 14;
+  // Cells are 14 wide, wider when a label needs it ("fgo-tc adaptive 5-30 s"), so columns stay apart.
+  int cell = 14;
+  for (const auto& c : columns) cell = std::max(cell, static_cast<int>(c.label.size()) + 2);
   std::string out = title + "\n";
   out += fmt::format("{:<{}}", "", kLabel);
-  for (const auto& c : columns) out += fmt::format("{:>{}}", c.label, kCell);
+  for (const auto& c : columns) out += fmt::format("{:>{}}", c.label, cell);
   out += "\n";
   auto row = [&](const char* name, auto value) {
     out += fmt::format("{:<{}}", name, kLabel);
-    for (const auto& c : columns) out += fmt::format("{:>{}}", value(c), kCell);
+    for (const auto& c : columns) out += fmt::format("{:>{}}", value(c), cell);
     out += "\n";
   };
   row("2D mean", [](const ComparisonColumn& c) { return fmt::format("{:.2f} m", c.stats.mean); });

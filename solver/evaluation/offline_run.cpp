@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include <chrono>
+#include <map>
 #include <memory>
 
 #include "solver/estimation/fgo_estimator.h"
@@ -41,10 +42,30 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   OfflineRun out;
   std::vector<std::unique_ptr<Estimator>> estimators;
   std::vector<int> offered;
+  // Where each state's smoothed value is in its run: a window that grows back restores states
+  // that had left it, and the value they leave with the second time is their final one.
+  std::vector<std::map<StateKey, std::size_t>> smoothed_at(run_options.estimators.size());
+  const auto keepSmoothed = [&](size_t i, const StateEstimate& s) {
+    std::vector<StateEstimate>& smoothed = out.runs[i].smoothed;
+    const auto [at, fresh] = smoothed_at[i].try_emplace(s.key, smoothed.size());
+    if (fresh) smoothed.push_back(s);
+    else smoothed[at->second] = s;
+  };
+  // A factor graph's adaptive policy, when its window is adaptive: after each epoch it chooses the
+  // window of the next update, applied through the smoother's setWindow.
+  std::vector<std::optional<AdaptiveWindow>> adaptive(run_options.estimators.size());
+  const auto setWindow = [&](size_t i, Window window, const std::optional<AdaptiveWindowOptions>& bounds) {
+    FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators[i].get());
+    if (!fgo) return;
+    adaptive[i].reset();
+    if (bounds) adaptive[i].emplace(*bounds);
+    fgo->setWindow(bounds ? adaptive[i]->window() : window);
+  };
   for (EstimatorKind k : run_options.estimators) {
     estimators.push_back(Estimator::create(k, options));
-    FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators.back().get());
-    if (run_options.window && fgo) fgo->setWindow(*run_options.window);
+    const size_t i = estimators.size() - 1;
+    if (run_options.adaptive_window) setWindow(i, Window::batch(), run_options.adaptive_window);
+    else if (run_options.window) setWindow(i, *run_options.window, std::nullopt);
     EstimatorRun run;
     run.kind = k;
     out.runs.push_back(std::move(run));
@@ -59,8 +80,10 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     run.realtime.push_back(r.newest);
     run.residuals.push_back(r.residuals);
     run.iterations.push_back(r.iterations);
+    if (const std::optional<Window> w = estimators[i]->window()) run.windows.push_back(*w);
+    if (adaptive[i]) FgoEstimator::asFactorGraph(estimators[i].get())->setWindow(adaptive[i]->addEpoch(r));
     if (!r.converged) ++run.unconverged;
-    for (const StateEstimate& d : r.departed) run.smoothed.push_back(d);
+    for (const StateEstimate& d : r.departed) keepSmoothed(i, d);
     if (observer) observer(run.kind, r);
   };
   auto noteUpdateTime = [&](size_t i, const UpdateStopwatch& watch) {
@@ -68,10 +91,8 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     out.runs[i].update_times.cpu_s.push_back(watch.cpuSeconds());
   };
   auto applyChanges = [&](size_t i) {
-    FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators[i].get());
-    if (!fgo) return;
     for (const WindowChange& c : run_options.window_changes)
-      if (c.before_epoch == offered[i]) fgo->setWindow(c.window);
+      if (c.before_epoch == offered[i]) setWindow(i, c.window, c.adaptive);
   };
 
   for (const LogRecord& record : records) {
@@ -108,8 +129,9 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   for (size_t i = 0; i < estimators.size(); ++i) {
     EstimatorRun& run = out.runs[i];
     run.window = estimators[i]->window();
+    if (adaptive[i]) run.adaptive_window = adaptive[i]->options();
     if (isFactorGraph(run.kind)) {
-      for (const StateEstimate& s : estimators[i]->heldStates()) run.smoothed.push_back(s);
+      for (const StateEstimate& s : estimators[i]->heldStates()) keepSmoothed(i, s);
     } else {
       run.smoothed = run.realtime;
     }

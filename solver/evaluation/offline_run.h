@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/estimation/adaptive_window.h"
 #include "solver/estimation/estimator.h"
 #include "solver/evaluation/update_timing.h"
 #include "solver/evaluation/error_statistics.h"
@@ -19,6 +20,8 @@ namespace canyon {
 struct EstimatorRun {
   EstimatorKind kind;
   std::optional<Window> window;           // in force at the end (none for a filter)
+  std::optional<AdaptiveWindowOptions> adaptive_window;  // FGO: adaptive at the end, within these bounds
+  std::vector<Window> windows;            // FGO: the window each processed epoch's update used
   std::vector<StateEstimate> realtime;    // newest state at each processed epoch
   std::vector<StateEstimate> smoothed;    // final estimate of every state (FGO); equals realtime for the EKF
   std::vector<EpochResiduals> residuals;  // at the real-time estimate, one per processed epoch
@@ -35,11 +38,13 @@ struct EstimatorRun {
 struct WindowChange {
   int before_epoch = 0;
   Window window = Window::batch();
+  std::optional<AdaptiveWindowOptions> adaptive;  // set: adaptive within these bounds (window unused)
 };
 
 struct OfflineRunOptions {
   std::vector<EstimatorKind> estimators{std::begin(kAllEstimators), std::end(kAllEstimators)};
   std::optional<Window> window;             // overrides options.smoother.window for the FGOs
+  std::optional<AdaptiveWindowOptions> adaptive_window;  // overrides both: the FGOs adaptive within these
   std::vector<WindowChange> window_changes; // applied to the FGOs
 };
 

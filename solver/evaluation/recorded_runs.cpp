@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "solver/core/state_layout.h"
 
@@ -72,8 +73,11 @@ Recording recordingOf(const OfflineRun& run, const std::vector<LogRecord>& input
   Recording out;
   for (const EstimatorRun& r : run.runs) {
     const auto systems = systemsUsed(r);
-    for (const StateEstimate& s : r.realtime)
-      out.estimates.push_back(estimateRow(s, r, EstimateRowKind::RealTime, systems, options.vehicle_id));
+    for (std::size_t i = 0; i < r.realtime.size(); ++i) {
+      out.estimates.push_back(estimateRow(r.realtime[i], r, EstimateRowKind::RealTime, systems, options.vehicle_id));
+      // The window that epoch's update used, as the server's Estimate says it.
+      if (i < r.windows.size()) out.estimates.back().window = r.windows[i];
+    }
     if (isFactorGraph(r.kind))
       for (const StateEstimate& s : r.smoothed)
         out.estimates.push_back(estimateRow(s, r, EstimateRowKind::Final, systems, options.vehicle_id));
@@ -113,6 +117,7 @@ std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& 
     run.kind = kind;
     run.seconds = std::numeric_limits<double>::quiet_NaN();
     const int dim = StateLayout::dimension(couplingOf(kind));
+    std::map<GpsNanos, std::size_t> final_at;  // where each state's final row went in run.smoothed
     for (const RecordedEstimate& e : recording.estimates) {
       if (e.vehicle_id != vehicle_id || e.estimator != kind) continue;
       StateEstimate s;
@@ -131,7 +136,11 @@ std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& 
       if (e.kind == EstimateRowKind::RealTime) {
         run.realtime.push_back(std::move(s));
         run.window = e.window;
+        if (e.window) run.windows.push_back(*e.window);
+      } else if (const auto again = final_at.find(e.time); again != final_at.end()) {
+        run.smoothed[again->second] = std::move(s);  // restored by a window that grew back: the last is final
       } else {
+        final_at[e.time] = run.smoothed.size();
         run.smoothed.push_back(std::move(s));
       }
     }

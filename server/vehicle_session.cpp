@@ -26,6 +26,7 @@ void VehicleSession::start(EstimatorKind kind) {
   EstimatorOptions options = options_.estimator;
   options.imu_noise = options_.estimator.imuNoiseFor(id_);  // imu.vehicle_noise: this vehicle's IMU
   s.estimator = Estimator::create(kind, options);
+  s.aligned_since.reset();
   if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(*s.window);
 }
 
@@ -146,6 +147,7 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
     if (e.result.accepted()) {
       ++s.updates;
       s.latency.add(e.result.seconds);
+      if (e.result.aligned && !s.aligned_since) s.aligned_since = e.result.time;
     }
     outcome.estimators.push_back(std::move(e));
   }
@@ -242,6 +244,8 @@ std::vector<EstimatorState> VehicleSession::estimatorStates() const {
     st.updates = s.updates;
     st.latency_p50_s = s.latency.percentile(50);
     st.latency_p99_s = s.latency.percentile(99);
+    st.strapdown = s.estimator && s.estimator->strapdown();
+    st.aligned_since = s.aligned_since;
     if (const auto* fgo = dynamic_cast<const FgoEstimator*>(s.estimator.get())) {
       st.states = fgo->smoother().activeKeys().size();
       st.factors = fgo->smoother().activeFactorCount();

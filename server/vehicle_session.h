@@ -76,6 +76,8 @@ struct EstimatorState {
   std::uint64_t updates = 0;
   double latency_p50_s = 0;
   double latency_p99_s = 0;
+  bool strapdown = false;                // imu.mechanisation strapdown (with the IMU in use)
+  std::optional<GpsNanos> aligned_since; // strapdown: the time of its first INS state; none before
 };
 
 class VehicleSession {
@@ -121,6 +123,7 @@ class VehicleSession {
     std::optional<Window> window;          // a factor graph's, kept while it is disabled; none for a filter
     LatencyWindow latency;
     std::uint64_t updates = 0;
+    std::optional<GpsNanos> aligned_since;  // the first epoch its INS was aligned at (reset by a restart)
   };
   Slot& slot(EstimatorKind kind) { return slots_[static_cast<std::size_t>(kind)]; }
   const Slot& slot(EstimatorKind kind) const { return slots_[static_cast<std::size_t>(kind)]; }

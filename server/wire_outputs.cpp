@@ -8,6 +8,7 @@
 #include "idl/conversions/system_code.h"
 #include "idl/conversions/window.h"
 #include "server/estimator_codes.h"
+#include "solver/estimation/attitude_estimate.h"
 #include "solver/geodesy.h"
 
 namespace canyon {
@@ -30,6 +31,26 @@ void putWindow(const OutputContext& c, double& window_s, bool& batch) {
   window_s = w.window_s;
 }
 
+// Estimate and WindowState name the attitude fields alike; without an attitude state they stay
+// zero with has_attitude false.
+template <class Wire>
+void putAttitude(const OutputContext& c, const StateEstimate& e, Wire& out) {
+  const std::optional<AttitudeEstimate> a = attitudeOf(e, couplingOf(c.kind));
+  if (!a) return;
+  out.has_attitude = true;
+  const Eigen::Quaterniond& q = a->body_to_ecef;
+  out.attitude_wxyz[0] = q.w();
+  out.attitude_wxyz[1] = q.x();
+  out.attitude_wxyz[2] = q.y();
+  out.attitude_wxyz[3] = q.z();
+  out.roll_pitch_yaw_rad[0] = a->local.roll;
+  out.roll_pitch_yaw_rad[1] = a->local.pitch;
+  out.roll_pitch_yaw_rad[2] = a->local.heading;
+  put3(out.attitude_variance, a->attitude_variance);
+  put3(out.gyro_bias, a->gyro_bias);
+  put3(out.gyro_bias_variance, a->gyro_bias_variance);
+}
+
 canyon_v1_WindowState windowState(const OutputContext& c, const StateEstimate& e) {
   using L = StateLayout;
   canyon_v1_WindowState w{};
@@ -47,6 +68,7 @@ canyon_v1_WindowState windowState(const OutputContext& c, const StateEstimate& e
     for (int s = 0; s < kNumSystems; ++s) w.clock_bias_m[s] = e.state(L::kClock + s);
     w.clock_drift_mps = e.state(L::kClockDrift);
   }
+  putAttitude(c, e, w);
   return w;
 }
 
@@ -80,6 +102,7 @@ OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& c, const State
       const double v = e.position_covariance(r, col);
       out->position_covariance[3 * r + col] = std::isfinite(v) ? v : (r == col ? kNotComputed : 0.0);
     }
+  putAttitude(c, e, *out);
   return out;
 }
 

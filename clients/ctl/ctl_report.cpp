@@ -32,6 +32,19 @@ std::string countsJson(const TopicCountsView& c) {
 
 std::string mebibytes(std::uint64_t bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
 
+// "-" without a strapdown INS, "no" while it aligns, else the GPS time it aligned at.
+std::string insCell(const EstimatorStatusView& e) {
+  if (!e.strapdown) return "-";
+  return e.aligned_since_ns ? fmt::format("since {:.3f} s", *e.aligned_since_ns * 1e-9) : std::string("no");
+}
+
+// "ins":null without a strapdown INS.
+std::string insJson(const EstimatorStatusView& e) {
+  if (!e.strapdown) return "\"ins\":null";
+  return fmt::format("\"ins\":{{\"aligned\":{},\"aligned_since_ns\":{}}}", e.aligned_since_ns.has_value(),
+                     e.aligned_since_ns ? std::to_string(*e.aligned_since_ns) : std::string("null"));
+}
+
 bool selected(const EstimatorStatusView& e, const std::string& estimator) {
   return estimator == "all" || e.estimator == estimator;
 }
@@ -71,13 +84,13 @@ std::string statusTable(const std::vector<StatusView>& statuses, const std::stri
     }
     out += fmt::format("vehicle {}  server {}  data time {:.3f} s (GPS)  uptime {:.1f} s  memory {}  status #{}\n",
                        s.vehicle_id, s.server_id, s.time_ns * 1e-9, s.uptime_s, mebibytes(s.memory_bytes), s.seq);
-    out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12} {:>12}\n", "estimator", "enabled", "window",
-                       "states", "factors", "updates", "p50 us", "p99 us");
+    out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12} {:>12}  {}\n", "estimator", "enabled", "window",
+                       "states", "factors", "updates", "p50 us", "p99 us", "INS aligned");
     for (const EstimatorStatusView& e : s.estimators) {
       if (!selected(e, estimator)) continue;
-      out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}\n", e.estimator,
+      out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}  {}\n", e.estimator,
                          e.enabled ? "yes" : "no", windowCell(e.window), e.states, e.factors, e.updates,
-                         e.latency_p50_us, e.latency_p99_us);
+                         e.latency_p50_us, e.latency_p99_us, insCell(e));
     }
     out += fmt::format("  {:<18} {:>10} {:>10} {:>10}\n", "input topic", "received", "rejected", "lost");
     const std::pair<const char*, const TopicCountsView*> topics[] = {
@@ -97,9 +110,9 @@ std::string statusJson(const std::vector<StatusView>& statuses, const std::strin
       if (!rows.empty()) rows += ",";
       rows += fmt::format(
           "{{\"estimator\":{},\"enabled\":{},{},\"states\":{},\"factors\":{},\"updates\":{},\"latency_p50_us\":{},"
-          "\"latency_p99_us\":{}}}",
+          "\"latency_p99_us\":{},{}}}",
           jsonString(e.estimator), e.enabled, windowJson(e.window), e.states, e.factors, e.updates,
-          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us));
+          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us), insJson(e));
     }
     if (!items.empty()) items += ",";
     items += fmt::format(

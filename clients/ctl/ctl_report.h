@@ -7,8 +7,10 @@
 //    "enabled":true}]}
 // JSON of status: {"statuses":[{"vehicle":...,"server":...,"time_ns":...,"seq":...,"uptime_s":...,
 //   "memory_bytes":...,"estimators":[{"estimator","enabled","window_s","batch","states","factors",
-//   "updates","latency_p50_us","latency_p99_us"}],"imu":{"received","rejected","lost"},
+//   "updates","latency_p50_us","latency_p99_us","ins"}],"imu":{"received","rejected","lost"},
 //   "pseudorange_epoch":{...},"position_fix":{...}}]}
+// "ins" is null without a strapdown INS, else {"aligned":bool,"aligned_since_ns":GPS ns or null}
+// (the table's "INS aligned" column: "-", "no", or "since T s").
 // A batch window prints as window_s null and batch true; an EKF (no window) as both null, and as
 // "-" in the tables.
 #include <string>

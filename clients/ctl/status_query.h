@@ -18,6 +18,8 @@ struct EstimatorStatusView {
   std::optional<Window> window;  // nullopt for a filter (EKF), which has none
   std::uint64_t states = 0, factors = 0, updates = 0;
   double latency_p50_us = 0, latency_p99_us = 0;
+  bool strapdown = false;                      // the strapdown INS (false from a server before it)
+  std::optional<std::int64_t> aligned_since_ns;  // strapdown: aligned since this GPS time; none before
 };
 
 struct TopicCountsView {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
+#include <string>
 #include <stdexcept>
 
 namespace canyon {
@@ -17,7 +19,10 @@ CREATE TABLE IF NOT EXISTS estimates (
   x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL, vx REAL, vy REAL, vz REAL,
   latitude_deg REAL, longitude_deg REAL, height_m REAL,
   clock_gps_m REAL, clock_glonass_m REAL, clock_galileo_m REAL, clock_beidou_m REAL, clock_drift_mps REAL,
-  cov_xx REAL, cov_xy REAL, cov_xz REAL, cov_yy REAL, cov_yz REAL, cov_zz REAL, window_s REAL NOT NULL);
+  cov_xx REAL, cov_xy REAL, cov_xz REAL, cov_yy REAL, cov_yz REAL, cov_zz REAL, window_s REAL NOT NULL,
+  qw REAL, qx REAL, qy REAL, qz REAL, roll_deg REAL, pitch_deg REAL, yaw_deg REAL,
+  att_var_x REAL, att_var_y REAL, att_var_z REAL, bgx REAL, bgy REAL, bgz REAL,
+  bg_var_x REAL, bg_var_y REAL, bg_var_z REAL);
 CREATE UNIQUE INDEX IF NOT EXISTS estimates_identity ON estimates (vehicle_id, estimator, kind, time_ns);
 CREATE TABLE IF NOT EXISTS residuals (
   vehicle_id TEXT NOT NULL, estimator TEXT NOT NULL, time_ns INTEGER NOT NULL, system TEXT NOT NULL,
@@ -30,6 +35,22 @@ CREATE TABLE IF NOT EXISTS status (
 CREATE UNIQUE INDEX IF NOT EXISTS status_identity ON status
   (vehicle_id, estimator, time_ns, received_imu, received_gnss, received_fix, rejected);
 )sql";
+
+std::string joined(const std::vector<std::string_view>& columns, bool as_placeholders) {
+  std::string out;
+  for (std::string_view c : columns) out += (out.empty() ? "" : ",") + (as_placeholders ? std::string("?") : std::string(c));
+  return out;
+}
+
+// A database an older canyon-record wrote lacks the columns added since (the attitude): add them,
+// empty (NULL) in the old rows, so that --append continues it.
+void addMissingEstimateColumns(SqliteDatabase& db) {
+  std::set<std::string> present;
+  SqliteStatement info(db, "PRAGMA table_info(estimates)");
+  while (info.step()) present.insert(info.columnText(1));
+  for (std::string_view c : estimateColumns())
+    if (!present.count(std::string(c))) db.exec(fmt::format("ALTER TABLE estimates ADD COLUMN {} REAL", c).c_str());
+}
 
 }  // namespace
 
@@ -45,8 +66,11 @@ SqliteRecording::SqliteRecording(const std::string& path, RecordingMode mode) : 
   }
   db_ = std::make_unique<SqliteDatabase>(path_, true);
   db_->exec(kSchema);
+  addMissingEstimateColumns(*db_);
   insert_estimate_ = SqliteStatement(
-      *db_, "INSERT OR IGNORE INTO estimates VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      *db_, fmt::format("INSERT OR IGNORE INTO estimates ({}) VALUES ({})", joined(estimateColumns(), false),
+                        joined(estimateColumns(), true))
+                .c_str());
   insert_residual_ = SqliteStatement(*db_, "INSERT OR IGNORE INTO residuals VALUES (?,?,?,?,?,?,?,?)");
   insert_status_ = SqliteStatement(*db_, "INSERT OR IGNORE INTO status VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
 }
@@ -84,6 +108,7 @@ bool SqliteRecording::write(const RecordedEstimate& e) {
   for (const auto& [i, j] : kUpper)
     b.real(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
   b.real(windowToFile(e.window));
+  for (const auto& c : attitudeCells(e)) b.real(c);
   return insert(b);
 }
 

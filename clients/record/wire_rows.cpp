@@ -42,6 +42,25 @@ void setClocks(RecordedEstimate& row, std::uint8_t mask, const double (&clock)[c
     if (mask & (1u << s)) row.clock[s] = clock[s];
 }
 
+// -1 on the wire: not computed.
+std::optional<Vec3> variancesOf(const double (&v)[3]) {
+  if (v[0] < 0 || v[1] < 0 || v[2] < 0) return std::nullopt;
+  return Vec3(v[0], v[1], v[2]);
+}
+
+// Estimate and WindowState carry the attitude alike.
+template <class Wire>
+std::optional<RecordedAttitude> recordedAttitude(const Wire& s) {
+  if (!s.has_attitude) return std::nullopt;
+  RecordedAttitude a;
+  a.body_to_ecef = Eigen::Quaterniond(s.attitude_wxyz[0], s.attitude_wxyz[1], s.attitude_wxyz[2], s.attitude_wxyz[3]);
+  a.roll_pitch_yaw = Vec3(s.roll_pitch_yaw_rad[0], s.roll_pitch_yaw_rad[1], s.roll_pitch_yaw_rad[2]);
+  a.attitude_variance = variancesOf(s.attitude_variance);
+  a.gyro_bias = Vec3(s.gyro_bias[0], s.gyro_bias[1], s.gyro_bias[2]);
+  a.gyro_bias_variance = variancesOf(s.gyro_bias_variance);
+  return a;
+}
+
 template <typename T>
 T checked(T row) {
   if (auto why = problemWith(row)) throw std::invalid_argument(*why);
@@ -66,6 +85,7 @@ RecordedEstimate estimateRow(const canyon_v1_Estimate& s) {
     for (int j = 0; j < 3; ++j) cov(i, j) = s.position_covariance[3 * i + j];
   if (cov.allFinite()) row.position_covariance = cov;  // NaN on the wire: not computed
   row.window = windowOf(row.estimator, s.batch, s.window_s, "Estimate");
+  row.attitude = recordedAttitude(s);
   return checked(std::move(row));
 }
 
@@ -81,6 +101,7 @@ RecordedEstimate finalStateRow(const canyon_v1_FinalState& s, const std::optiona
   setClocks(row, w.clock_mask, w.clock_bias_m);
   if (w.clock_mask != 0) row.clock_drift = w.clock_drift_mps;
   row.window = last_published.value_or(Window::ofSeconds(0));
+  row.attitude = recordedAttitude(w);
   return checked(std::move(row));
 }
 

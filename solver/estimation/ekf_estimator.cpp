@@ -53,7 +53,14 @@ void EkfEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional
 }
 
 StateEstimate EkfEstimator::estimateOf(const Ekf& ekf, StateKey key, GpsNanos time) const {
-  return {key, time, ekf.mean(), ekf.covariance().block<3, 3>(StateLayout::kPosition, StateLayout::kPosition)};
+  using L = StateLayout;
+  StateEstimate e{key, time, ekf.mean(), ekf.covariance().block<3, 3>(L::kPosition, L::kPosition)};
+  if (ekf.mean().size() == L::strapdownDimension(coupling())) {
+    const int a = L::attitudeIndex(coupling()), g = L::gyroBiasIndex(coupling());
+    e.attitude_covariance = ekf.covariance().block<3, 3>(a, a);
+    e.gyro_bias_covariance = ekf.covariance().block<3, 3>(g, g);
+  }
+  return e;
 }
 
 std::vector<StateEstimate> EkfEstimator::heldStates() const {

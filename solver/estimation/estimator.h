@@ -46,6 +46,10 @@ struct StateEstimate {
   GpsNanos time = 0;
   VecX state;
   Mat3 position_covariance = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());  // NaN: not computed
+  // Strapdown states only (NaN otherwise, and where not computed): the attitude's on its body-frame
+  // tangent (rad^2) and the gyro bias's ((rad/s)^2).
+  Mat3 attitude_covariance = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Mat3 gyro_bias_covariance = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 struct SatelliteResidual {

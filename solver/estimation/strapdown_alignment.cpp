@@ -60,7 +60,7 @@ void StrapdownAlignment::detectStandstill() {
 std::optional<AlignedStart> StrapdownAlignment::addPosition(GpsNanos time, const Vec3& position, double sigma) {
   last_position_ = position;
   if (recent_.empty()) {
-    waiting_for_ = "no IMU sample yet";
+    waiting_for_ = "the first IMU sample";
     return std::nullopt;
   }
   track_.push_back({time, position, sigma, headingOf(carried_)});

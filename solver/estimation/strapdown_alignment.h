@@ -51,7 +51,8 @@ class StrapdownAlignment {
   // Samples in time order (the estimator has checked them).
   void addImu(const ImuSample& sample);
   // The antenna's GNSS position (ECEF) at an epoch and its horizontal 1-sigma, m. Returns the
-  // first state once the heading is known; nullopt while waiting (waitingFor() says for what).
+  // first state once the heading is known; nullopt while waiting. waitingFor() names what it waits
+  // for, a phrase that reads after "waiting for" ("the first IMU sample").
   std::optional<AlignedStart> addPosition(GpsNanos time, const Vec3& position, double sigma);
   const std::string& waitingFor() const { return waiting_for_; }
 
@@ -75,7 +76,7 @@ class StrapdownAlignment {
   bool may_start_rest_ = true;             // false from a standstill's smooth end until visible motion
   Vec3 rest_force_ = Vec3::Zero();         // the mean force of the standstill's first second
   std::deque<TrackPoint> track_;
-  std::string waiting_for_ = "no GNSS position yet";
+  std::string waiting_for_ = "the first GNSS position";
 };
 
 }  // namespace canyon

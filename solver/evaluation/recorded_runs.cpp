@@ -6,6 +6,8 @@
 #include <limits>
 
 #include "solver/core/state_layout.h"
+#include "solver/estimation/attitude_estimate.h"
+#include "solver/ins/so3.h"
 
 namespace canyon {
 namespace {
@@ -25,6 +27,34 @@ std::array<bool, kNumSystems> systemsUsed(const EstimatorRun& run) {
   return used;
 }
 
+std::optional<Vec3> knownVariances(const Vec3& v) {
+  if (v.minCoeff() < 0) return std::nullopt;  // -1: not computed
+  return v;
+}
+
+std::optional<RecordedAttitude> recordedAttitude(const StateEstimate& s, Coupling coupling) {
+  const std::optional<AttitudeEstimate> a = attitudeOf(s, coupling);
+  if (!a) return std::nullopt;
+  RecordedAttitude r;
+  r.body_to_ecef = a->body_to_ecef;
+  r.roll_pitch_yaw = Vec3(a->local.roll, a->local.pitch, a->local.heading);
+  r.attitude_variance = knownVariances(a->attitude_variance);
+  r.gyro_bias = a->gyro_bias;
+  r.gyro_bias_variance = knownVariances(a->gyro_bias_variance);
+  return r;
+}
+
+// A recorded attitude back into the strapdown state's blocks (the state already holds the rest).
+void putAttitude(const RecordedAttitude& a, Coupling coupling, StateEstimate& s) {
+  const int dim = StateLayout::dimension(coupling);
+  s.state.conservativeResize(StateLayout::strapdownDimension(coupling));
+  s.state.tail(s.state.size() - dim).setZero();
+  s.state.segment<3>(StateLayout::attitudeIndex(coupling)) = ins::logMap(a.body_to_ecef.normalized().toRotationMatrix());
+  s.state.segment<3>(StateLayout::gyroBiasIndex(coupling)) = a.gyro_bias;
+  if (a.attitude_variance) s.attitude_covariance = a.attitude_variance->asDiagonal();
+  if (a.gyro_bias_variance) s.gyro_bias_covariance = a.gyro_bias_variance->asDiagonal();
+}
+
 RecordedEstimate estimateRow(const StateEstimate& s, const EstimatorRun& run, EstimateRowKind kind,
                              const std::array<bool, kNumSystems>& systems, const std::string& vehicle) {
   RecordedEstimate e;
@@ -41,6 +71,7 @@ RecordedEstimate estimateRow(const StateEstimate& s, const EstimatorRun& run, Es
   }
   if (s.position_covariance.allFinite()) e.position_covariance = s.position_covariance;
   e.window = run.window;
+  e.attitude = recordedAttitude(s, couplingOf(run.kind));
   return e;
 }
 
@@ -128,6 +159,7 @@ std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& 
         if (e.clock_drift) s.state[StateLayout::kClockDrift] = *e.clock_drift;
       }
       if (e.position_covariance) s.position_covariance = *e.position_covariance;
+      if (e.attitude) putAttitude(*e.attitude, couplingOf(kind), s);
       if (e.kind == EstimateRowKind::RealTime) {
         run.realtime.push_back(std::move(s));
         run.window = e.window;

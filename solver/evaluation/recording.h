@@ -7,6 +7,7 @@
 // canyon-record writes recordings from the server's topics, canyon-offline --record from an
 // offline run; canyon-eval reads either. In memory a window is a Window (none for a filter); in the
 // file's window_s column batch is -1 and a filter's none is 0.
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -25,6 +26,15 @@ enum class EstimateRowKind { RealTime, Final };
 std::string_view estimateRowKindName(EstimateRowKind kind);  // "realtime", "final"
 std::optional<EstimateRowKind> parseEstimateRowKind(std::string_view name);
 
+// The strapdown INS's attitude and gyro bias of an estimate (empty columns without one).
+struct RecordedAttitude {
+  Eigen::Quaterniond body_to_ecef = Eigen::Quaterniond::Identity();  // R_EB, unit
+  std::optional<Vec3> roll_pitch_yaw;     // rad, of R_LB at the position; written from body_to_ecef when absent
+  std::optional<Vec3> attitude_variance;  // rad^2 on the body-frame tangent
+  Vec3 gyro_bias = Vec3::Zero();          // rad/s, body frame
+  std::optional<Vec3> gyro_bias_variance; // (rad/s)^2
+};
+
 struct RecordedEstimate {
   std::string vehicle_id;
   EstimatorKind estimator = EstimatorKind::EkfLc;
@@ -37,6 +47,7 @@ struct RecordedEstimate {
   std::optional<double> clock_drift;                    // m/s
   std::optional<Mat3> position_covariance;              // ECEF, m^2 (symmetric)
   std::optional<Window> window;                         // in force; none for a filter
+  std::optional<RecordedAttitude> attitude;             // strapdown INS only
 };
 
 // A residual row. system is nullopt for a loosely coupled axis (letter L in the file); prn is
@@ -77,8 +88,15 @@ inline constexpr std::string_view kStatusFile = "status.csv";
 const std::vector<std::string_view>& estimateColumns();
 const std::vector<std::string_view>& residualColumns();
 const std::vector<std::string_view>& statusColumns();
+// The attitude columns' cells of a row in estimateColumns() order (qw .. bg_var_z), all empty
+// without an attitude; roll, pitch and yaw from the quaternion when the row has none. Both
+// writers (CSV, SQLite) write these.
+std::vector<std::optional<double>> attitudeCells(const RecordedEstimate& e);
 // Columns a reader accepts when missing (they were added after the first version of the format).
 bool isOptionalColumn(std::string_view table_file, std::string_view column);
+
+// Roll, pitch and yaw (rad) of R_EB in the local ENU frame at `position` (ins::localAngles).
+Vec3 rollPitchYawOf(const Eigen::Quaterniond& body_to_ecef, const Vec3& position);
 
 // The file's window_s value: -1 for batch, 0 for a filter's none, otherwise seconds.
 double windowToFile(const std::optional<Window>& window);

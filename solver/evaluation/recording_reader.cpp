@@ -48,6 +48,29 @@ std::optional<Vec3> vectorCells(const CsvTableReader& t, std::string_view x, std
   return Vec3(t.real(x), t.real(y), t.real(z));
 }
 
+// The strapdown columns: the quaternion and the gyro bias come together; angles and variances
+// may be empty.
+std::optional<RecordedAttitude> attitudeCells(const CsvTableReader& t) {
+  const bool has_q = t.group({"qw", "qx", "qy", "qz"});
+  const auto bias = vectorCells(t, "bgx", "bgy", "bgz");
+  const auto angles = vectorCells(t, "roll_deg", "pitch_deg", "yaw_deg");
+  const auto attitude_variance = vectorCells(t, "att_var_x", "att_var_y", "att_var_z");
+  const auto bias_variance = vectorCells(t, "bg_var_x", "bg_var_y", "bg_var_z");
+  if (!has_q) {
+    if (bias || angles || attitude_variance || bias_variance)
+      t.fail("attitude columns without an attitude: qw, qx, qy, qz are empty");
+    return std::nullopt;
+  }
+  if (!bias) t.fail("an attitude (qw, qx, qy, qz) without its gyro bias: bgx, bgy, bgz are empty");
+  RecordedAttitude a;
+  a.body_to_ecef = Eigen::Quaterniond(t.real("qw"), t.real("qx"), t.real("qy"), t.real("qz"));
+  if (angles) a.roll_pitch_yaw = *angles * kRadiansPerDegree;
+  a.attitude_variance = attitude_variance;
+  a.gyro_bias = *bias;
+  a.gyro_bias_variance = bias_variance;
+  return a;
+}
+
 template <typename Row>
 void checkRow(const CsvTableReader& t, const Row& row) {
   if (auto why = problemWith(row)) t.fail(*why);
@@ -78,6 +101,7 @@ RecordedEstimate estimateRow(const CsvTableReader& t) {
     e.position_covariance = c;
   }
   e.window = windowCell(t, e.estimator);
+  e.attitude = attitudeCells(t);
   checkRow(t, e);
   return e;
 }

@@ -115,6 +115,7 @@ void RecordingWriter::write(const RecordedEstimate& e) {
   for (const auto& [i, j] : kUpper)
     row.optional(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
   row.number(windowToFile(e.window));
+  for (const auto& c : attitudeCells(e)) row.optional(c);
   emit(estimates_, row.finish());
 }
 

@@ -58,6 +58,37 @@ TEST(CtlReport, StatusJsonGivesAFilterNullWindowAndBatch) {
       << json;
 }
 
+// ekf-lc runs the strapdown INS and is aligned, ekf-tc runs it and is not yet, fgo-lc has none.
+StatusView insStatus() {
+  StatusView s = vehicleStatus();
+  EstimatorStatusView aligned;
+  aligned.estimator = "ekf-lc";
+  aligned.enabled = true;
+  aligned.strapdown = true;
+  aligned.aligned_since_ns = 1'325'000'012'500'000'000;
+  s.estimators[0].strapdown = true;  // ekf-tc, not aligned
+  s.estimators.push_back(aligned);
+  return s;
+}
+
+TEST(CtlReport, StatusTableSaysPerEstimatorWhetherItsInsIsAlignedAndSinceWhen) {
+  const std::string table = statusTable({insStatus()}, "all");
+  EXPECT_NE(table.find("INS aligned"), std::string::npos) << table;
+  const std::string aligned = rowOf(table, "ekf-lc"), waiting = rowOf(table, "ekf-tc"), none = rowOf(table, "fgo-lc");
+  EXPECT_NE(aligned.find("since 1325000012.500 s"), std::string::npos) << table;
+  EXPECT_EQ(waiting.substr(waiting.size() - 4), "  no") << table;
+  EXPECT_EQ(none.substr(none.size() - 3), "  -") << table;
+}
+
+TEST(CtlReport, StatusJsonSaysWhetherTheInsIsAligned) {
+  const std::string json = statusJson({insStatus()}, "all");
+  EXPECT_NE(json.find("\"ins\":{\"aligned\":true,\"aligned_since_ns\":1325000012500000000}"), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"ins\":{\"aligned\":false,\"aligned_since_ns\":null}"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"estimator\":\"fgo-lc\""), std::string::npos);
+  EXPECT_NE(json.find("\"ins\":null"), std::string::npos) << json;
+}
+
 TEST(CtlReport, AServerWithoutVehiclesGetsALineOfItsOwn) {
   StatusView idle;
   idle.server_id = "srv";

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "solver/estimation/attitude_estimate.h"
 #include "solver/evaluation/comparison.h"
 #include "solver/evaluation/recorded_runs.h"
 #include "solver/evaluation/recording_reader.h"
@@ -62,6 +63,11 @@ Recording sampleRecording() {
   cov << 4.0, 0.1, -0.2, 0.1, 9.0, 0.3, -0.2, 0.3, 16.0;
   full.position_covariance = cov;
   full.window = Window::batch();
+  RecordedAttitude attitude;
+  attitude.body_to_ecef = Eigen::Quaterniond(0.5, -0.5, 0.5, 0.5000000000000001);
+  attitude.attitude_variance = Vec3(1e-4, 2.5e-4, 0.1 + 0.2);
+  attitude.gyro_bias = Vec3(1e-3, -2e-5, 7e-310);
+  full.attitude = attitude;  // roll, pitch, yaw left to the writer; no gyro-bias variance
   r.estimates.push_back(full);
 
   RecordedEstimate bare;  // only what is required
@@ -125,6 +131,14 @@ TEST(Recording, WriteThenReadGivesEveryValueBackBitForBit) {
   ASSERT_TRUE(b.position_covariance.has_value());
   EXPECT_EQ(*b.position_covariance, *a.position_covariance);
   EXPECT_EQ(b.window, Window::batch());
+  ASSERT_TRUE(b.attitude.has_value());
+  EXPECT_EQ(b.attitude->body_to_ecef.coeffs(), a.attitude->body_to_ecef.coeffs());
+  ASSERT_TRUE(b.attitude->roll_pitch_yaw.has_value()) << "the writer fills them in from the quaternion";
+  // Degrees in the file: radians -> degrees -> radians moves the last bits only.
+  EXPECT_LT((*b.attitude->roll_pitch_yaw - rollPitchYawOf(a.attitude->body_to_ecef, a.position)).norm(), 1e-14);
+  EXPECT_EQ(b.attitude->attitude_variance, a.attitude->attitude_variance);
+  EXPECT_EQ(b.attitude->gyro_bias, a.attitude->gyro_bias);
+  EXPECT_FALSE(b.attitude->gyro_bias_variance.has_value());
 
   const RecordedEstimate& bare = read.estimates[1];
   EXPECT_FALSE(bare.velocity.has_value());
@@ -133,6 +147,7 @@ TEST(Recording, WriteThenReadGivesEveryValueBackBitForBit) {
   EXPECT_FALSE(bare.position_covariance.has_value());
   for (const auto& c : bare.clock) EXPECT_FALSE(c.has_value());
   EXPECT_FALSE(bare.window.has_value());  // a filter's
+  EXPECT_FALSE(bare.attitude.has_value());
 
   EXPECT_EQ(read.residuals[0].system, GnssSystem::BeiDou);
   EXPECT_EQ(read.residuals[0].prn, 34);
@@ -206,7 +221,16 @@ TEST(Recording, ReaderFindsColumnsByNameInAnyOrderAndAcceptsAnOlderStatusTable) 
   EXPECT_FALSE(s[0].processing_s.has_value());
 }
 
+// The header of estimates.csv from before the strapdown INS (no attitude columns): the rows
+// below are of that form, so each good one also shows that such recordings still read.
 std::string estimatesHeader() {
+  std::string h;
+  for (auto c : estimateColumns())
+    if (!isOptionalColumn(kEstimatesFile, c)) h += (h.empty() ? "" : ",") + std::string(c);
+  return h + "\n";
+}
+
+std::string fullEstimatesHeader() {
   std::string h;
   for (auto c : estimateColumns()) h += (h.empty() ? "" : ",") + std::string(c);
   return h + "\n";
@@ -240,6 +264,39 @@ TEST_P(MalformedEstimates, AreRejectedWithFileLineAndReason) {
 }
 
 std::string withRow(const std::string& row) { return estimatesHeader() + kGoodEstimate + row + "\n"; }
+
+// A row with the attitude columns (qw .. bg_var_z) after the version-1 cells: a 90 deg turn
+// about the ECEF z axis unless `attitude` says otherwise.
+const char* kGoodAttitude = "0.7071067811865476,0,0,0.7071067811865476,,,,1e-4,1e-4,1e-3,1e-3,0,0,,,";
+std::string withAttitude(const std::string& attitude) {
+  return fullEstimatesHeader() + "car,ekf-lc,realtime,1000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," +
+         kGoodAttitude + "\n" + "car,ekf-lc,realtime,2000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," + attitude +
+         "\n";
+}
+
+TEST(Recording, AnEstimatesTableFromBeforeTheAttitudeColumnsStillReads) {
+  std::istringstream in(estimatesHeader() + kGoodEstimate);
+  const auto rows = readEstimates(in, "estimates.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_FALSE(rows[0].attitude.has_value());
+  std::istringstream with(withAttitude(kGoodAttitude));
+  const auto both = readEstimates(with, "estimates.csv");
+  ASSERT_EQ(both.size(), 2u);
+  ASSERT_TRUE(both[1].attitude.has_value());
+  EXPECT_EQ(both[1].attitude->gyro_bias, Vec3(1e-3, 0, 0));
+  EXPECT_FALSE(both[1].attitude->roll_pitch_yaw.has_value());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RecordingAttitude, MalformedEstimates,
+    ::testing::Values(
+        BadRow{"NotAUnitQuaternion", withAttitude("0.7,0,0,0.7,,,,,,,0,0,0,,,"), 3, "not a unit quaternion"},
+        BadRow{"HalfAQuaternion", withAttitude("1,0,,,,,,,,,0,0,0,,,"), 3, "all or none"},
+        BadRow{"AttitudeWithoutGyroBias", withAttitude("1,0,0,0,,,,,,,,,,,,"), 3, "without its gyro bias"},
+        BadRow{"GyroBiasWithoutAttitude", withAttitude(",,,,,,,,,,0,0,0,,,"), 3, "without an attitude"},
+        BadRow{"AnglesAwayFromTheQuaternion", withAttitude("1,0,0,0,0,0,45,,,,0,0,0,,,"), 3, "deg away from the attitude"},
+        BadRow{"NegativeAttitudeVariance", withAttitude("1,0,0,0,,,,-1,1,1,0,0,0,,,"), 3, "att_var_x"}),
+    [](const auto& info) { return info.param.name; });
 
 INSTANTIATE_TEST_SUITE_P(
     Recording, MalformedEstimates,
@@ -372,6 +429,40 @@ TEST(RecordedRuns, AnOfflineRunThroughARecordingGivesTheSameTable) {
       EXPECT_EQ(a.residuals.front().satellites.size(), b.residuals.front().satellites.size());
       EXPECT_EQ(a.residuals.back().tc_mean, b.residuals.back().tc_mean);
     }
+  }
+}
+
+TEST(RecordedRuns, AStrapdownRunKeepsItsAttitudeThroughARecording) {
+  ScenarioOptions scenario;
+  scenario.drive.duration_s = 40;
+  scenario.imu.orientation = false;  // a raw IMU
+  const SimulatedLog log = simulate(scenario);
+  EstimatorOptions options;
+  options.imu.mechanisation = ImuMechanisation::Strapdown;
+  OfflineRunOptions run_options;
+  run_options.estimators = {EstimatorKind::EkfLc};
+  const OfflineRun run = runOffline(log.records, options, run_options);
+  const EstimatorRun& ekf = run.runs.front();
+  ASSERT_GT(ekf.realtime.size(), 10u) << "the INS did not align";
+
+  TempDir dir;
+  {
+    RecordingWriter w(dir.str());
+    w.write(recordingOf(run, log.records));
+    w.close();
+  }
+  const std::vector<EstimatorRun> back = runsOf(readRecording(dir.str()), "offline");
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_EQ(back[0].realtime.size(), ekf.realtime.size());
+  for (std::size_t i = 0; i < ekf.realtime.size(); ++i) {
+    const auto a = attitudeOf(ekf.realtime[i], Coupling::Loose);
+    const auto b = attitudeOf(back[0].realtime[i], Coupling::Loose);
+    ASSERT_TRUE(a && b) << "epoch " << i;
+    // Through the rotation vector and back: equal to rounding.
+    EXPECT_LT((a->body_to_ecef.coeffs() - b->body_to_ecef.coeffs()).norm(), 1e-14) << "epoch " << i;
+    EXPECT_EQ(a->gyro_bias, b->gyro_bias);
+    EXPECT_EQ(a->attitude_variance, b->attitude_variance);
+    EXPECT_EQ(a->gyro_bias_variance, b->gyro_bias_variance);
   }
 }
 #endif

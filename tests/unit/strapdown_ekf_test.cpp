@@ -105,6 +105,14 @@ TEST(StrapdownAlignment, TakesTheHeadingFromTheGnssTrackOnceMoving) {
   EXPECT_LT((start->velocity - truth.velocity).norm(), 4.0);
 }
 
+TEST(StrapdownAlignment, SaysInEnglishWhatItWaitsFor) {
+  StrapdownAlignment alignment;
+  EXPECT_EQ("waiting for " + alignment.waitingFor(), "waiting for the first GNSS position");
+  // A GNSS position before any IMU sample.
+  EXPECT_FALSE(alignment.addPosition(1'000'000'000, geodeticToEcef({0.39, 1.99, 30}), 1.0));
+  EXPECT_EQ("waiting for " + alignment.waitingFor(), "waiting for the first IMU sample");
+}
+
 TEST(StrapdownEkf, RefusesEpochsBeforeAlignmentAndSaysWhenAligned) {
   ScenarioOptions o = test::rawImu(40);
   o.position_fixes = true;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "attitude_checks.h"
 #include "dds_support.h"
 #include "server/estimator_codes.h"
 #include "support/smoothed_states.h"
@@ -23,6 +24,7 @@ std::size_t expectFinalStatesMatchSmoothed(const std::vector<canyon_v1_FinalStat
       ADD_FAILURE() << "state " << i << " differs from the offline smoothed state";
       break;
     }
+    expectAttitudeOf(mine[i].state, run.smoothed[i], couplingOf(run.kind));
   }
   return mine.size();
 }

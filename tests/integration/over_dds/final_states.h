@@ -8,7 +8,7 @@
 namespace canyon::test {
 
 // The FinalStates of run.kind among `all`, in publication order: each is, bit for bit and in every
-// component, the offline runner's smoothed state at the same index (so they form a prefix of it).
+// component (the attitude too), the offline runner's smoothed state at the same index (so they form a prefix of it).
 // Returns how many there were.
 std::size_t expectFinalStatesMatchSmoothed(const std::vector<canyon_v1_FinalState>& all, const EstimatorRun& run);
 

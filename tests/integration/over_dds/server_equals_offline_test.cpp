@@ -14,6 +14,7 @@
 #include "idl/bounded_string.h"
 #include "idl/codes.h"
 #include "server/estimator_codes.h"
+#include "attitude_checks.h"
 #include "final_states.h"
 #include "server_fixture.h"
 #include "solver/evaluation/offline_run.h"
@@ -47,6 +48,8 @@ void expectSameAsOffline(const std::vector<canyon_v1_Estimate>& got, const Estim
     ASSERT_TRUE(sameBits(stateOf(got[i], couplingOf(run.kind)), run.realtime[i].state)) << "epoch " << i;
     for (int k = 0; k < 9; ++k)
       ASSERT_EQ(got[i].position_covariance[k], run.realtime[i].position_covariance(k / 3, k % 3)) << "epoch " << i;
+    expectAttitudeOf(got[i], run.realtime[i], couplingOf(run.kind));
+    if (::testing::Test::HasFailure()) return;
   }
 }
 

@@ -75,9 +75,9 @@ class Reader {
       const std::size_t offered = std::min(kChunk, max_samples - batch.size());
       const std::size_t first = batch.extend(offered);
       for (std::size_t i = 0; i < offered; ++i) slots[i] = batch.slot(first + i);
-      const dds_return_t taken =
-          checkDds(dds_take(entity_.get(), slots, batch.infoSlots(first), offered, static_cast<std::uint32_t>(offered)),
-                   "dds_take(" + topic_.name() + ")");
+      dds_return_t taken =
+          dds_take(entity_.get(), slots, batch.infoSlots(first), offered, static_cast<std::uint32_t>(offered));
+      if (taken < 0) taken = checkDds(taken, "dds_take(" + topic_.name() + ")");  // the text only on failure
       // Short: the reader is empty. (Dropped notifications do not make a chunk short.)
       const bool drained = static_cast<std::size_t>(taken) < offered;
       batch.keepValid(first, static_cast<std::size_t>(taken));

@@ -30,10 +30,21 @@ class Writer {
 
   // Throws DdsError; with code() == DDS_RETCODE_TIMEOUT when reliable readers stayed behind for
   // longer than the QoS max_blocking_time (the sample was not sent; writing it again is safe).
+  // The sample goes out at once, also while the process batches writes (idl/write_batching.h).
   void write(const T& sample) {
-    checkDds(dds_write(entity_.get(), &sample), "dds_write(" + topic_.name() + ")");
+    writeDeferred(sample);
+    flush();
   }
   void write(const OwnedSample<T>& sample) { write(*sample); }
+  // While the process batches writes, the sample waits in the writer's packet until flush() (or
+  // until the packet is full), so that many small samples share one datagram; otherwise the same
+  // as write(). Errors as for write().
+  void writeDeferred(const T& sample) {
+    const dds_return_t rc = dds_write(entity_.get(), &sample);
+    if (rc < 0) checkDds(rc, "dds_write(" + topic_.name() + ")");  // the text only on failure: no allocation per sample
+  }
+  // Sends what writeDeferred() left waiting (nothing to do when nothing waits).
+  void flush() { dds_write_flush(entity_.get()); }
 
   bool waitForMatch(std::chrono::nanoseconds timeout, std::uint32_t min_readers = 1) const {
     return waitForPublicationMatch(entity_.get(), min_readers, timeout);

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "idl/conversions/measurements.h"
+#include "idl/write_batching.h"
 
 namespace canyon {
 namespace {
@@ -92,6 +93,7 @@ bool LogStreamer::waitForServer() {
 }
 
 void LogStreamer::takeAcks(std::chrono::nanoseconds wait) {
+  if (batch_imu_) imu_writer_.flush();
   const SampleBatch<canyon_v1_EpochAck> batch = ack_reader_.take(256, wait);
   for (const canyon_v1_EpochAck& ack : batch) acks_.acknowledged(ack);
 }
@@ -105,11 +107,15 @@ bool LogStreamer::waitForAllAcks(std::chrono::nanoseconds timeout) {
 }
 
 template <class W, class S>
-bool LogStreamer::writeWithRetry(W& writer, const S& sample, StreamReport& report) {
+bool LogStreamer::writeWithRetry(W& writer, const S& sample, StreamReport& report, bool deferred) {
   const auto deadline = Clock::now() + options_.ack_timeout;
   while (true) {
     try {
-      writer.write(sample);
+      if (deferred) {
+        writer.writeDeferred(*sample);
+      } else {
+        writer.write(sample);
+      }
       return true;
     } catch (const DdsError& e) {
       // The server's KEEP_ALL reader was full for max_blocking_time: it is behind, not gone.
@@ -129,8 +135,18 @@ StreamReport LogStreamer::stream(const std::vector<LogRecord>& records, const Pr
                                  const EpochHook& before_epoch, const std::atomic<bool>* stop) {
   std::size_t i = epochStartIndex(records, options_.start_epoch);
   const std::size_t total = countEpochs(records, i);
-  return streamFrom([&]() -> const LogRecord* { return i < records.size() ? &records[i++] : nullptr; }, total,
-                    progress, before_epoch, stop);
+  // Only real-time or unpaced streams batch: flow control already bounds what is in flight by
+  // acknowledgements, and the rates are where the datagrams cost.
+  const bool batch = options_.pacing != Pacing::FlowControlled;
+  std::optional<WriteBatching> batching;
+  if (batch) batching.emplace();
+  batch_imu_ = batch;
+  StreamReport report = streamFrom(
+      [&]() -> const LogRecord* { return i < records.size() ? &records[i++] : nullptr; }, total, progress,
+      before_epoch, stop);
+  imu_writer_.flush();
+  batch_imu_ = false;
+  return report;
 }
 
 StreamReport LogStreamer::streamLive(LogReader& reader, const ProgressCallback& progress,
@@ -176,6 +192,7 @@ StreamReport LogStreamer::streamFrom(const std::function<const LogRecord*()>& ne
         }
       }
       current_epoch = t;
+      if (batch_imu_) imu_writer_.flush();  // the hook may wait for the server to have it all
       if (before_epoch) before_epoch(p.epochs_sent);
     }
 
@@ -198,8 +215,9 @@ StreamReport LogStreamer::streamFrom(const std::function<const LogRecord*()>& ne
       }
     }
 
+    if (batch_imu_ && !std::holds_alternative<ImuSample>(record)) imu_writer_.flush();  // the IMU before it goes first
     if (const auto* imu = std::get_if<ImuSample>(&record)) {
-      if (!writeWithRetry(imu_writer_, toWire(*imu, options_.vehicle_id, imu_seq_), report)) break;
+      if (!writeWithRetry(imu_writer_, toWire(*imu, options_.vehicle_id, imu_seq_), report, batch_imu_)) break;
       ++imu_seq_;
       ++report.imu_sent;
       if (++imu_since_poll >= 256) {

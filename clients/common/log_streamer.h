@@ -101,8 +101,10 @@ class LogStreamer {
   StreamReport streamFrom(const std::function<const LogRecord*()>& next, std::size_t epochs_total,
                           const ProgressCallback& progress, const EpochHook& before_epoch,
                           const std::atomic<bool>* stop);
+  // deferred: Writer::writeDeferred (batched IMU), else Writer::write.
   template <class W, class S>
-  bool writeWithRetry(W& writer, const S& sample, StreamReport& report);
+  bool writeWithRetry(W& writer, const S& sample, StreamReport& report, bool deferred = false);
+  // Sends the IMU samples written deferred first, so none waits while the streamer does.
   void takeAcks(std::chrono::nanoseconds wait);
 
   StreamOptions options_;
@@ -116,6 +118,9 @@ class LogStreamer {
   Reader<canyon_v1_EpochAck> ack_reader_;
   AckTracker acks_;
   std::uint64_t imu_seq_ = 0, epoch_seq_ = 0, fix_seq_ = 0, odometry_seq_ = 0;
+  // stream() batches IMU samples into shared datagrams (idl/write_batching.h), flushed before every
+  // other record and every wait; streamLive() sends each sample at once (the pace is the data's).
+  bool batch_imu_ = false;
 };
 
 }  // namespace canyon

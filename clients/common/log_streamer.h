@@ -118,8 +118,9 @@ class LogStreamer {
   Reader<canyon_v1_EpochAck> ack_reader_;
   AckTracker acks_;
   std::uint64_t imu_seq_ = 0, epoch_seq_ = 0, fix_seq_ = 0, odometry_seq_ = 0;
-  // stream() batches IMU samples into shared datagrams (idl/write_batching.h), flushed before every
-  // other record and every wait; streamLive() sends each sample at once (the pace is the data's).
+  // stream() paced in real time or not at all batches IMU samples into shared datagrams
+  // (idl/write_batching.h), flushed before every other record and every wait; flow control and
+  // streamLive() (the pace is the data's) send each sample at once.
   bool batch_imu_ = false;
 };
 

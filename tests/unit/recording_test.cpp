@@ -443,7 +443,8 @@ TEST(RecordedRuns, AStrapdownRunKeepsItsAttitudeThroughARecording) {
   run_options.estimators = {EstimatorKind::EkfLc};
   const OfflineRun run = runOffline(log.records, options, run_options);
   const EstimatorRun& ekf = run.runs.front();
-  ASSERT_GT(ekf.realtime.size(), 10u) << "the INS did not align";
+  // The 10 s rest and the heading from the track take most of the 40 s: a few aligned epochs.
+  ASSERT_GE(ekf.realtime.size(), 5u) << "the INS did not align";
 
   TempDir dir;
   {

@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
                            log.issues.size() - errors);
 
   if (!outages.lengths_s.empty()) {
+    if (run_options.window) options.smoother.window = *run_options.window;  // --window holds here too
     try {
       std::cout << outageReport(log.records, options, run_options.estimators, outages);
       return 0;

@@ -1,6 +1,7 @@
 #include "solver/core/state_manifold.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -66,10 +67,21 @@ MatX StateManifold::localCoordinatesJacobian(const VecX& x, const VecX& y) const
   return j;
 }
 
+StateManifold StateManifold::withRotationWeight(double weight) const {
+  if (!(weight > 0) || !std::isfinite(weight))
+    throw std::invalid_argument("state manifold: the rotation weight must be finite and positive");
+  StateManifold out = *this;
+  out.rotation_weight_ = weight;
+  return out;
+}
+
 double StateManifold::tangentDistance(const VecX& x, const VecX& y) const {
   if (x.size() == 0) return 0.0;
   if (euclidean()) return (x - y).lpNorm<Eigen::Infinity>();
-  return localCoordinates(x, y).lpNorm<Eigen::Infinity>();
+  VecX d = localCoordinates(x, y);
+  if (rotation_weight_ != 1.0)
+    for (int o : rotation_offsets_) d.segment<3>(o) *= rotation_weight_;
+  return d.lpNorm<Eigen::Infinity>();
 }
 
 std::vector<MatX> numericalJacobians(const Factor& f, const std::vector<const VecX*>& states,

@@ -17,6 +17,11 @@ class StateManifold {
   // Rotation vectors at these offsets (each three entries); the rest Euclidean.
   static StateManifold withRotationsAt(std::vector<int> offsets);
 
+  // The same manifold with each rotation entry counted `weight` times in tangentDistance (1 unless
+  // set; positive and finite, else std::invalid_argument): a threshold or tolerance of t on that
+  // distance then stands for t in metres and t / weight in radians.
+  StateManifold withRotationWeight(double weight) const;
+
   bool euclidean() const { return rotation_offsets_.empty(); }
   const std::vector<int>& rotationOffsets() const { return rotation_offsets_; }
 
@@ -32,12 +37,14 @@ class StateManifold {
   // rotation blocks. What a factor written on x - x0 (a prior, a marginal) needs on a manifold.
   MatX localCoordinatesJacobian(const VecX& x, const VecX& y) const;
   // Largest entry of |localCoordinates(x, y)|: how far y lies from x in the tangent (the
-  // relinearisation threshold's measure); |x - y|_inf, bit for bit, on a Euclidean state.
+  // relinearisation threshold's measure, rotation entries times their weight); |x - y|_inf, bit
+  // for bit, on a Euclidean state.
   double tangentDistance(const VecX& x, const VecX& y) const;
 
  private:
   void check(const VecX& x, const VecX& dx) const;
   std::vector<int> rotation_offsets_;
+  double rotation_weight_ = 1.0;
 };
 
 // Central-difference Jacobians of a factor's error with respect to the tangent of each state

@@ -13,18 +13,12 @@ void EkfEstimator::initializeState(StateKey key, GpsNanos time, const VecX& mean
 
 bool EkfEstimator::predictStrapdown(Ekf& ekf, GpsNanos time) const {
   const ins::ImuIntervals imu = strapdownIntervals(time_, time);
-  const ins::ImuNoise& noise = options().imu_noise;
-  if (imu.refusal) {
-    const double dt = secondsBetween(time_, time);
-    ekf.predictWith([&](VecX& mean, MatX& covariance) {
-      predictWithoutImu(coupling(), dt, noise, options().process, mean, covariance);
-    });
-    return false;
-  }
+  const double dt = secondsBetween(time_, time);
+  bool used = false;
   ekf.predictWith([&](VecX& mean, MatX& covariance) {
-    canyon::predictStrapdown(coupling(), imu.intervals, noise, options().process, mean, covariance);
+    used = predictOverInterval(coupling(), imu, dt, options().imu_noise, options().process, mean, covariance);
   });
-  return true;
+  return used;
 }
 
 std::optional<StateEstimate> EkfEstimator::predictedAt(GpsNanos time) const {

@@ -56,9 +56,7 @@ std::optional<EstimatorKind> parseEstimatorKind(std::string_view name) {
 Estimator::Estimator(EstimatorKind kind, const EstimatorOptions& options) : kind_(kind), options_(options) {
   if (options_.gnss.pseudorange_loss.kind == LossKind::Mixture) mixture_.emplace(options_.gnss.pseudorange_mixture);
   // Without the IMU there is nothing to mechanise: the constant-velocity model of the GNSS state.
-  // The factor graph has no preintegration factors between strapdown states yet: until it does it
-  // keeps the GNSS state (constant velocity, as for any IMU without an attitude).
-  if (options_.use_imu && options_.imu.mechanisation == ImuMechanisation::Strapdown && !isFactorGraph(kind)) {
+  if (options_.use_imu && options_.imu.mechanisation == ImuMechanisation::Strapdown) {
     options_.imu_noise.validate();
     alignment_.emplace();
   }

@@ -118,8 +118,8 @@ class Estimator {
   virtual std::vector<StateEstimate> heldStates() const = 0;
   // The real-time estimate carried forward to `time` by the motion model and the IMU buffered
   // since the newest state, without a measurement: dead reckoning through a GNSS outage.
-  // nullopt before the first state, for a time not after the newest, and for the factor graph.
-  virtual std::optional<StateEstimate> predictedAt(GpsNanos) const { return std::nullopt; }
+  // nullopt before the first state and for a time not after the newest.
+  virtual std::optional<StateEstimate> predictedAt(GpsNanos) const = 0;
 
  protected:
   Estimator(EstimatorKind kind, const EstimatorOptions& options);

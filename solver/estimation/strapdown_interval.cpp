@@ -27,14 +27,17 @@ std::vector<FactorPtr> StrapdownInterval::factors() const {
 
 OrRefusal<StrapdownInterval> strapdownInterval(const StrapdownIntervalInput& in) {
   const int dim = L::strapdownDimension(in.coupling);
-  if (!in.from_state || !in.imu) return refused(in, RefusalCode::InvalidValue, "no state i or no IMU samples given");
+  if (!in.from_state || (!in.imu && !in.intervals))
+    return refused(in, RefusalCode::InvalidValue, "no state i or no IMU samples given");
   const VecX& x = *in.from_state;
   if (x.size() != dim)
     return refused(in, RefusalCode::InvalidValue, "state i has " + std::to_string(x.size()) + " entries, the " +
                                                       std::string(couplingName(in.coupling)) + " strapdown state " +
                                                       std::to_string(dim));
   if (!x.allFinite()) return refused(in, RefusalCode::InvalidValue, "state i is not finite");
-  const ins::ImuIntervals imu = ins::intervalsBetween(*in.imu, in.from_time, in.to_time);
+  ins::ImuIntervals cut;
+  if (!in.intervals) cut = ins::intervalsBetween(*in.imu, in.from_time, in.to_time);
+  const ins::ImuIntervals& imu = in.intervals ? *in.intervals : cut;
   if (imu.refusal) return refused(in, imu.refusal->code, imu.refusal->reason);
   if (imu.intervals.size() < 2)
     return refused(in, RefusalCode::BadCount, "fewer than two IMU intervals between the states");

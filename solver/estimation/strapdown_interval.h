@@ -9,6 +9,7 @@
 
 #include "solver/core/estimator_options.h"
 #include "solver/factors/imu_preintegration_factor.h"
+#include "solver/ins/imu_interval.h"
 #include "solver/or_refusal.h"
 
 namespace canyon {
@@ -28,13 +29,16 @@ struct StrapdownIntervalInput {
   GpsNanos from_time = 0, to_time = 0;
   const VecX* from_state = nullptr;          // the estimate of state i
   const std::vector<ImuSample>* imu = nullptr;  // time-sorted raw samples spanning [from_time, to_time]
+  // Or the IMU intervals already cut (Estimator::strapdownIntervals, which holds the newest sample
+  // up to the epoch); used instead of imu when given.
+  const ins::ImuIntervals* intervals = nullptr;
   ins::ImuNoise noise;
   ProcessNoise process;  // the clocks' random walk (TC)
   Coupling coupling = Coupling::Loose;
 };
 
 // Refused (with where and why) when state i is missing or of another size, its values are not
-// finite, the samples do not cover the interval without gaps (ins::intervalsBetween), fewer than
+// finite, neither samples nor intervals are given, the samples do not cover the interval without gaps (ins::intervalsBetween), fewer than
 // two IMU intervals fall into it, or a noise value is invalid.
 OrRefusal<StrapdownInterval> strapdownInterval(const StrapdownIntervalInput& in);
 

@@ -83,4 +83,14 @@ void predictWithoutImu(Coupling c, double dt, const ins::ImuNoise& noise, const 
   if (c == Coupling::Tight) addClockNoise(dt, process, covariance);
 }
 
+bool predictOverInterval(Coupling c, const ins::ImuIntervals& imu, double dt, const ins::ImuNoise& noise,
+                         const ProcessNoise& process, VecX& mean, MatX& covariance) {
+  if (imu.refusal) {
+    predictWithoutImu(c, dt, noise, process, mean, covariance);
+    return false;
+  }
+  predictStrapdown(c, imu.intervals, noise, process, mean, covariance);
+  return true;
+}
+
 }  // namespace canyon

@@ -30,4 +30,9 @@ void predictWithoutImu(Coupling coupling, double dt, const ins::ImuNoise& noise,
                        VecX& mean, MatX& covariance);
 constexpr double kNoImuAttitudeSigma = 0.1;  // rad/sqrt(s): a car turns 90 degrees in a few seconds
 
+// Over the IMU intervals (Estimator::strapdownIntervals), or without the IMU over dt seconds when
+// they were refused. Returns whether the IMU was used.
+bool predictOverInterval(Coupling coupling, const ins::ImuIntervals& imu, double dt, const ins::ImuNoise& noise,
+                         const ProcessNoise& process, VecX& mean, MatX& covariance);
+
 }  // namespace canyon

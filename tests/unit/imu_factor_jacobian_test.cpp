@@ -1,7 +1,8 @@
 // The IMU preintegration factor and the bias random-walk factor: zero error at the state the
 // preintegration predicts, analytic Jacobians equal to central differences on the manifold
 // (attitude perturbed by retraction), at biases away from the preintegration's, on both the LC
-// layout [X V Ba phi Bg] and the TC layout [X V Ba clocks drift phi Bg].
+// layout [X V Ba phi Bg] and the TC layout [X V Ba clocks drift phi Bg]; the same for the
+// constant-velocity factor that joins strapdown states across a gap in the IMU.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -10,6 +11,7 @@
 #include "solver/core/state_manifold.h"
 #include "solver/factors/bias_random_walk_factor.h"
 #include "solver/factors/imu_preintegration_factor.h"
+#include "solver/factors/strapdown_without_imu_factor.h"
 #include "solver/ins/so3.h"
 
 namespace canyon {
@@ -146,6 +148,29 @@ TEST(BiasRandomWalkFactor, ErrorJacobiansAndNoise) {
   VecX error;
   EXPECT_THROW(BiasRandomWalkFactor(0, 1, 1.0, noise, Coupling::Tight).evaluate({&lc, &lc}, error, nullptr),
                std::invalid_argument);
+}
+
+TEST(StrapdownWithoutImuFactor, ErrorJacobiansAndNoise) {
+  ProcessNoise process;
+  for (Coupling c : kCouplings) {
+    const StrapdownWithoutImuFactor f(0, 1, 4.0, process, 0.1, c);
+    const int dim = StateLayout::strapdownDimension(c), a = StateLayout::attitudeIndex(c);
+    VecX xi = VecX::Random(dim), xj = VecX::Random(dim);
+    xi.segment<3>(a) = Vec3(0.4, -2.1, 1.2);  // large rotation vectors: Jr differs from identity
+    xj.segment<3>(a) = Vec3(0.6, -1.9, 1.0);
+    VecX error;
+    f.evaluate({&xi, &xj}, error, nullptr);
+    const Vec3 drift = xj.head<3>() - xi.head<3>() - 4.0 * xi.segment<3>(StateLayout::kVelocity);
+    EXPECT_LT((error.head<3>() - drift).norm(), 1e-12);
+    const Mat3 between = ins::expMap(xi.segment<3>(a)).transpose() * ins::expMap(xj.segment<3>(a));
+    EXPECT_LT((error.tail<3>() - ins::logMap(between)).norm(), 1e-12);
+    expectJacobiansMatch(f, {&xi, &xj}, c);
+    // sigma = q sqrt(dt): position 0.3 * 2, attitude 0.1 * 2
+    EXPECT_NEAR(f.sqrtInformation()(0, 0), 1 / (process.position_sigma * 2.0), 1e-12);
+    EXPECT_NEAR(f.sqrtInformation()(8, 8), 1 / (0.1 * 2.0), 1e-12);
+    EXPECT_THROW(StrapdownWithoutImuFactor(0, 1, 0.0, process, 0.1, c), std::invalid_argument);
+    EXPECT_THROW(StrapdownWithoutImuFactor(0, 1, 1.0, process, 0.0, c), std::invalid_argument);
+  }
 }
 
 }  // namespace

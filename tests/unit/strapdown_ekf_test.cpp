@@ -10,10 +10,8 @@
 #include "solver/core/state_manifold.h"
 #include "solver/estimation/strapdown_alignment.h"
 #include "solver/factors/position_fix_factor.h"
-#include "solver/evaluation/outage_run.h"
 #include "solver/factors/pseudorange_factor.h"
 #include "solver/ins/so3.h"
-#include "solver/percentile.h"
 #include "strapdown_ekf_support.h"
 
 namespace canyon {
@@ -134,58 +132,8 @@ TEST(StrapdownEkf, RefusesEpochsBeforeAlignmentAndSaysWhenAligned) {
   EXPECT_EQ(ahrs.accepted.front().newest.state.size(), StateLayout::dimension(Coupling::Loose));
 }
 
-struct OutageErrors {
-  std::vector<double> ins, constant_velocity;
-};
-
-double median(const std::vector<double>& v) { return nearestRankPercentile(v, 50); }
-
-// Ten outages of 10 s, 25 s apart: the ES-EKF's prediction at each outage's end against the
-// truth, and the constant-velocity model's (the GNSS-only EKF's) on the same outages.
-OutageErrors outages(EstimatorKind kind) {
-  ScenarioOptions o = test::rawImu(300);
-  ImuOptions& i = o.imu;  // the default simulated IMU: noise, turn-on biases, bias random walks
-  i.accel_noise_density = 8e-4;
-  i.accel_bias_sigma_mps2 = 0.03;
-  i.accel_bias_random_walk = 2e-4;
-  i.gyro_noise_density_dps = 0.03;
-  i.gyro_bias_sigma_dps = 0.1;
-  i.gyro_bias_random_walk_dps = 1e-3;
-  o.position_fixes = true;
-  o.city.buildings = false;  // open sky: the outage is the test's, not the city's
-  const SimulatedLog log = simulate(o);
-  const std::vector<Outage> windows = outageSchedule(log.records, 10, 40, 25);
-  EstimatorOptions options = test::strapdownOptions();
-  options.gnss.use_fix_covariance = true;  // the SPP fix's own covariance, for both models
-  EstimatorOptions without_imu = options;
-  without_imu.use_imu = false;
-  const OutageRun ins = runWithOutages(kind, options, log.records, windows);
-  const OutageRun cv = runWithOutages(kind, without_imu, log.records, windows);
-  OutageErrors out;
-  for (size_t k = 0; k < windows.size(); ++k) {
-    const OutageResult &a = ins.outages[k], &b = cv.outages[k];
-    EXPECT_TRUE(a.horizontal_error && b.horizontal_error) << "outage " << k << ": no prediction or no truth";
-    if (!a.horizontal_error || !b.horizontal_error) continue;
-    out.ins.push_back(*a.horizontal_error);
-    out.constant_velocity.push_back(*b.horizontal_error);
-    std::cout << estimatorName(kind) << " outage " << k << ": ES-EKF " << out.ins.back() << " m, constant velocity "
-              << out.constant_velocity.back() << " m\n";
-  }
-  return out;
-}
-
 void expectInsBeatsConstantVelocity(EstimatorKind kind) {
-  const OutageErrors e = outages(kind);
-  ASSERT_EQ(e.ins.size(), 10u);
-  // The drive turns, brakes and stops every few blocks, so a 10 s constant-velocity guess is off
-  // by tens of metres at many outages; an INS aligned and calibrated by the GNSS before is off by
-  // its velocity error times 10 s plus the bias and tilt terms (0.5 (g dtheta + dba) t^2):
-  // 0.1 m/s and 0.02 m/s^2 give about 2 m, hence a median under 4 m.
-  EXPECT_LT(median(e.ins), 0.5 * median(e.constant_velocity));
-  EXPECT_LT(median(e.ins), 4.0);
-  int better = 0;
-  for (size_t k = 0; k < e.ins.size(); ++k) better += e.ins[k] < e.constant_velocity[k];
-  EXPECT_GE(better, 8) << "the ES-EKF's outage end was nearer the truth at only " << better << " of 10 outages";
+  test::expectInsBeatsConstantVelocity(kind, test::strapdownOptions());
 }
 
 TEST(StrapdownEkf, LooselyCoupledOutageEndsNearerTheTruthThanConstantVelocity) {

@@ -8,6 +8,7 @@
 #include "solver/window.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -16,6 +17,7 @@
 #include "solver/evaluation/offline_run.h"
 #include "solver/factors/prior_factor.h"
 #include "support/simulated_drive.h"
+#include "tests/unit/strapdown_ekf_support.h"
 
 namespace canyon {
 namespace {
@@ -89,8 +91,7 @@ const StateEstimate* atTime(const std::vector<StateEstimate>& v, GpsNanos t) {
 
 // Largest position difference, over the estimates published from the insertion on, between the
 // late run and the offline runner with the epoch in place.
-double insertionGap(EstimatorKind kind, const EstimatorOptions& options) {
-  const std::vector<LogRecord> records = test::streamedRecords(test::simulatedDrive());
+double insertionGap(EstimatorKind kind, const EstimatorOptions& options, const std::vector<LogRecord>& records) {
   const Delayed d = delayEpoch(records, 60, 3);
   auto estimator = Estimator::create(kind, options);
   const std::vector<EpochResult> results = feed(*estimator, d.records);
@@ -120,6 +121,10 @@ double insertionGap(EstimatorKind kind, const EstimatorOptions& options) {
   return gap;
 }
 
+double insertionGap(EstimatorKind kind, const EstimatorOptions& options) {
+  return insertionGap(kind, options, test::streamedRecords(test::simulatedDrive()));
+}
+
 TEST(LateEpochInsertion, FgoTcWithTheEpochInsertedAgreesWithTheOfflineRunWithinAMicrometre) {
   const double gap = insertionGap(EstimatorKind::FgoTc, gaussNewton(kBatch));
   RecordProperty("max_position_gap_m", fmt::format("{:.3g}", gap));
@@ -139,6 +144,26 @@ TEST(LateEpochInsertion, WithDefaultLevenbergMarquardtTheGapStaysWithinItsStoppi
   RecordProperty("fgo_lc_max_gap_m", fmt::format("{:.3g}", lc));
   EXPECT_LT(tc, 1e-3);
   EXPECT_LT(lc, 1e-3);
+}
+
+// With the strapdown INS the late state splits the strapdown interval (preintegration, bias and
+// clock random walks) in two, and the intervals after it are re-preintegrated at the rebuilt
+// filtered estimates. Those come from the ES-EKF's prediction of the filtered covariance where the
+// in-order run had the smoother's marginal, so the anchors (biases, gravitation) differ slightly;
+// the preintegration's first-order bias correction leaves that well under a millimetre.
+TEST(LateEpochInsertion, StrapdownFgoLcAndTcWithTheEpochInsertedAgreeWithTheOfflineRunWithinAMillimetre) {
+  static const SimulatedLog log = simulate(test::noisyRawImu(150));
+  for (EstimatorKind kind : {EstimatorKind::FgoLc, EstimatorKind::FgoTc}) {
+    EstimatorOptions options = test::strapdownOptions();
+    options.gnss.use_fix_covariance = true;
+    options.smoother.window = Window::ofSeconds(10);
+    options.smoother.backend = SmootherBackend::Reference;
+    options.smoother.levenberg_marquardt = false;
+    const double gap = insertionGap(kind, options, log.records);
+    std::printf("%s strapdown: late insertion gap %.3g m\n", std::string(estimatorName(kind)).c_str(), gap);
+    RecordProperty(std::string(estimatorName(kind)) + "_max_position_gap_m", fmt::format("{:.3g}", gap));
+    EXPECT_LT(gap, 1e-3) << estimatorName(kind);
+  }
 }
 
 TEST(LateEpochInsertion, EkfRefusesTheLateEpochAndStaysWhatItWasWithoutIt) {

@@ -19,6 +19,15 @@ Vec3 variances(const Mat3& covariance) {
 
 }  // namespace
 
+void setCovarianceBlocks(StateEstimate& e, const MatX& covariance, Coupling coupling) {
+  using L = StateLayout;
+  e.position_covariance = covariance.block<3, 3>(L::kPosition, L::kPosition);
+  if (covariance.rows() != L::strapdownDimension(coupling)) return;
+  const int a = L::attitudeIndex(coupling), g = L::gyroBiasIndex(coupling);
+  e.attitude_covariance = covariance.block<3, 3>(a, a);
+  e.gyro_bias_covariance = covariance.block<3, 3>(g, g);
+}
+
 Eigen::Quaterniond bodyToEcefQuaternion(const Mat3& r_eb) {
   Eigen::Quaterniond q(r_eb);
   q.normalize();

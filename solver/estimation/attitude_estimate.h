@@ -22,6 +22,11 @@ struct AttitudeEstimate {
 // nullopt when the state has no attitude (AHRS mode, constant velocity: the GNSS layout only).
 std::optional<AttitudeEstimate> attitudeOf(const StateEstimate& estimate, Coupling coupling);
 
+// Sets the estimate's position covariance, and its attitude and gyro-bias covariances when the
+// state is a strapdown one, from the state's full marginal covariance (the EKF's and the factor
+// graph's newest state, so that both report the same blocks).
+void setCovarianceBlocks(StateEstimate& estimate, const MatX& covariance, Coupling coupling);
+
 // The body -> ECEF rotation as a quaternion with w >= 0 (q and -q are the same rotation).
 Eigen::Quaterniond bodyToEcefQuaternion(const Mat3& r_eb);
 

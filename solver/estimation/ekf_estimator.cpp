@@ -1,5 +1,6 @@
 #include "solver/estimation/ekf_estimator.h"
 
+#include "solver/estimation/attitude_estimate.h"
 #include "solver/estimation/strapdown_prediction.h"
 
 namespace canyon {
@@ -47,13 +48,8 @@ void EkfEstimator::processEpoch(StateKey key, GpsNanos time, const std::optional
 }
 
 StateEstimate EkfEstimator::estimateOf(const Ekf& ekf, StateKey key, GpsNanos time) const {
-  using L = StateLayout;
-  StateEstimate e{key, time, ekf.mean(), ekf.covariance().block<3, 3>(L::kPosition, L::kPosition)};
-  if (ekf.mean().size() == L::strapdownDimension(coupling())) {
-    const int a = L::attitudeIndex(coupling()), g = L::gyroBiasIndex(coupling());
-    e.attitude_covariance = ekf.covariance().block<3, 3>(a, a);
-    e.gyro_bias_covariance = ekf.covariance().block<3, 3>(g, g);
-  }
+  StateEstimate e{key, time, ekf.mean(), Mat3::Zero()};
+  setCovarianceBlocks(e, ekf.covariance(), coupling());
   return e;
 }
 

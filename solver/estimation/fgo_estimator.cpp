@@ -12,6 +12,7 @@
 #include "solver/factors/prior_factor.h"
 #include "solver/factors/strapdown_without_imu_factor.h"
 #include "solver/factors/transition_factor.h"
+#include "solver/estimation/attitude_estimate.h"
 #include "solver/estimation/smoother_factory.h"
 #include "solver/estimation/strapdown_interval.h"
 #include "solver/estimation/strapdown_prediction.h"
@@ -118,7 +119,7 @@ std::optional<StateEstimate> FgoEstimator::predictedAt(GpsNanos time) const {
   link.dt = secondsBetween(from, time);
   MatX covariance = smoother_->marginalCovariance(newest);
   predictAlong(link, out.state, covariance);
-  out.position_covariance = covariance.block<3, 3>(StateLayout::kPosition, StateLayout::kPosition);
+  setCovarianceBlocks(out, covariance, coupling());
   return out;
 }
 
@@ -296,7 +297,7 @@ MatX FgoEstimator::solveAndReport(EpochResult& result) {
   result.window = heldStates();
   result.newest = result.window.back();
   MatX covariance = smoother_->marginalCovariance(smoother_->newestKey());
-  result.newest.position_covariance = covariance.block<3, 3>(StateLayout::kPosition, StateLayout::kPosition);
+  setCovarianceBlocks(result.newest, covariance, coupling());
   result.window.back() = result.newest;
   forgetOldHistory();
   return covariance;

@@ -33,6 +33,8 @@ struct TruthGap {
   std::vector<double> horizontal;  // m, per epoch
   std::vector<double> velocity;    // m/s, per epoch
   std::vector<double> attitude;    // rad, per epoch
+  std::vector<double> attitude_sigma;  // rad, per epoch: the largest axis sigma the estimate reports
+  std::vector<double> attitude_z;      // per epoch: the largest axis error over its reported sigma
 };
 
 // Real-time estimates from 20 s after the first accepted epoch (the alignment's heading has
@@ -50,7 +52,11 @@ TruthGap truthGap(const std::vector<StateEstimate>& estimates, Coupling c) {
     gap.velocity.push_back((e.state.segment<3>(StateLayout::kVelocity) - truth.velocity).norm());
     const Mat3 attitude = test::trueAttitudeEcef(run.log, run.drive, secondsBetween(run.start, e.time));
     const Mat3 estimated = ins::expMap(e.state.segment<3>(StateLayout::attitudeIndex(c)));
-    gap.attitude.push_back(ins::logMap(attitude.transpose() * estimated).norm());
+    const Vec3 error = ins::logMap(attitude.transpose() * estimated);  // R_EB = R_true Exp(error)
+    gap.attitude.push_back(error.norm());
+    const Vec3 variance = e.attitude_covariance.diagonal();
+    gap.attitude_sigma.push_back(variance.cwiseSqrt().maxCoeff());
+    gap.attitude_z.push_back(error.cwiseAbs().cwiseQuotient(variance.cwiseSqrt()).maxCoeff());
   }
   return gap;
 }
@@ -69,6 +75,9 @@ void expectFollowsTheTruth(EstimatorKind fgo, EstimatorKind ekf) {
               std::string(estimatorName(fgo)).c_str(), test::median(g.horizontal), test::median(e.horizontal),
               test::median(g.velocity), test::median(e.velocity), test::median(g.attitude), test::median(e.attitude),
               worst_attitude);
+  std::printf("%s: attitude sigma median %.4f rad (ES-EKF %.4f), error/sigma median %.2f (%.2f)\n",
+              std::string(estimatorName(fgo)).c_str(), test::median(g.attitude_sigma), test::median(e.attitude_sigma),
+              test::median(g.attitude_z), test::median(e.attitude_z));
   // The fixes (SPP under open sky, a metre or two per axis) bound the position; the INS ties
   // them together, so the median is under their noise and near the ES-EKF's on the same data
   // (observed 0.67 / 0.58 m LC, 0.62 / 0.58 m TC). The velocity is held by the IMU between
@@ -80,6 +89,11 @@ void expectFollowsTheTruth(EstimatorKind fgo, EstimatorKind ekf) {
   EXPECT_LT(test::median(g.velocity), 0.2);
   EXPECT_LT(test::median(g.attitude), 0.02);
   EXPECT_LT(worst_attitude, 0.15);
+  // Both report the attitude's own marginal variances (the outputs carry them): finite, and of
+  // the size the other estimator of the same data reports.
+  for (double sigma : g.attitude_sigma) ASSERT_TRUE(std::isfinite(sigma) && sigma > 0) << sigma;
+  EXPECT_LT(test::median(g.attitude_sigma), 2 * test::median(e.attitude_sigma));
+  EXPECT_GT(test::median(g.attitude_sigma), 0.5 * test::median(e.attitude_sigma));
 }
 
 TEST(StrapdownFgo, LooselyCoupledFollowsTheTruth) { expectFollowsTheTruth(EstimatorKind::FgoLc, EstimatorKind::EkfLc); }

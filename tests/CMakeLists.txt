@@ -1,8 +1,18 @@
 include(GoogleTest)
 
+# Test programs compile at -O1 in a Release build: their own code is set-up and assertions, the
+# work they test runs in the libraries at -O3, and -O1 compiles a test file in about 60 % of the
+# time (CI builds every one of them from scratch). Benchmarks keep the build type's flags.
+function(canyon_test_program target)
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
+
 # Unit tests: every tests/unit/*.cpp goes into one GoogleTest binary.
 file(GLOB CANYON_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(canyon_unit_tests ${CANYON_UNIT_TEST_SOURCES})
+canyon_test_program(canyon_unit_tests)
 target_link_libraries(canyon_unit_tests PRIVATE canyon::solver canyon::evaluation canyon_adapters GTest::gtest GTest::gtest_main)
 # Test-only programs and libraries from clients/ (simulator) link here when they exist.
 if(TARGET canyon_sim)

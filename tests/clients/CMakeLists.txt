@@ -6,6 +6,7 @@ if(TARGET canyon_wire AND TARGET canyon_ctl AND TARGET canyon_record)
   find_package(Threads REQUIRED)
   file(GLOB CANYON_CLIENT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(canyon_client_tests ${CANYON_CLIENT_TEST_SOURCES})
+  canyon_test_program(canyon_client_tests)
   target_link_libraries(canyon_client_tests PRIVATE canyon_ctl canyon_record GTest::gtest Threads::Threads)
   add_dependencies(canyon_client_tests canyon-ctl canyon-record)
   target_compile_definitions(canyon_client_tests PRIVATE

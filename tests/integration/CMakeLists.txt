@@ -10,11 +10,13 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGE
   find_package(Threads REQUIRED)
 
   add_library(canyon_integration_support STATIC support/simulated_drive.cpp support/smoothed_states.cpp)
+  canyon_test_program(canyon_integration_support)
   target_include_directories(canyon_integration_support PUBLIC ${CANYON_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(canyon_integration_support PUBLIC canyon_sim canyon::evaluation)
 
   file(GLOB CANYON_SERVER_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
   add_executable(canyon_server_core_tests ${CANYON_SERVER_CORE_TEST_SOURCES})
+  canyon_test_program(canyon_server_core_tests)
   target_link_libraries(canyon_server_core_tests PRIVATE canyon_server_core canyon_client_common canyon_integration_support
                         SQLite::SQLite3 GTest::gtest GTest::gtest_main)
   target_compile_definitions(canyon_server_core_tests PRIVATE CANYON_CONFIG_DIR="${CANYON_SOURCE_DIR}/config")
@@ -22,6 +24,7 @@ if(TARGET canyon-server AND TARGET canyon-replay AND TARGET canyon_sim AND TARGE
 
   file(GLOB CANYON_INTEGRATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/over_dds/*.cpp)
   add_executable(canyon_integration_tests ${CANYON_INTEGRATION_TEST_SOURCES})
+  canyon_test_program(canyon_integration_tests)
   target_link_libraries(canyon_integration_tests PRIVATE canyon_client_common canyon_server_core
                         canyon_integration_support GTest::gtest Threads::Threads)
   target_compile_definitions(canyon_integration_tests PRIVATE

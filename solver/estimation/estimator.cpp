@@ -91,11 +91,14 @@ std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
   if (initialized_ && s.time < last_epoch_time_)
     return Refusal{RefusalCode::OutOfOrder, "IMU sample is older than the last processed epoch"};
   if (options_.use_imu) imu_.push_back(s);
-  if (alignment_ && !initialized_) alignment_->addImu(s);
   // Pruned once the oldest sample is twice the span old, not at every sample: erasing the front
-  // of the buffer moves all of it, which at every sample of a fast IMU would cost O(n) each.
-  if (!initialized_ && imu_.size() > 1 && imu_.front().time < s.time - 2 * kImuKeptBeforeInitialization)
+  // of the buffer moves all of it, which at every sample of a fast IMU would cost O(n) each. The
+  // alignment takes what is pruned first (it then runs ahead of the epochs, which only happens
+  // when the GNSS lags the IMU by more than the span).
+  if (!initialized_ && imu_.size() > 1 && imu_.front().time < s.time - 2 * kImuKeptBeforeInitialization) {
+    if (alignment_) feedAlignmentThrough(s.time - kImuKeptBeforeInitialization);
     pruneImu(s.time - kImuKeptBeforeInitialization);
+  }
   return std::nullopt;
 }
 
@@ -272,7 +275,17 @@ Estimator::FirstState Estimator::firstState(const Vec3& position, const std::arr
   return f;
 }
 
+void Estimator::feedAlignmentThrough(GpsNanos time) {
+  auto it = std::upper_bound(imu_.begin(), imu_.end(), alignment_fed_through_,
+                             [](GpsNanos t, const ImuSample& s) { return t < s.time; });
+  for (; it != imu_.end() && it->time <= time; ++it) {
+    alignment_->addImu(*it);
+    alignment_fed_through_ = it->time;
+  }
+}
+
 OrRefusal<AlignedStart> Estimator::alignAt(GpsNanos time, const Vec3& antenna, const Mat3& covariance) {
+  feedAlignmentThrough(time);
   // The alignment compares distances travelled with the noise of the positions (per axis).
   const double sigma = std::sqrt(std::max(0.0, covariance.trace() / 3));
   auto start = alignment_->addPosition(time, antenna, sigma);

@@ -177,6 +177,7 @@ class Estimator {
   std::vector<FactorPtr> odometryFactors(GpsNanos time, const Vec3& anchor) const;
   EpochResiduals residualsAt(const VecX& state, const std::vector<FactorPtr>& factors) const;
   void pruneImu(GpsNanos before);
+  void feedAlignmentThrough(GpsNanos time);
 
   EstimatorKind kind_;
   EstimatorOptions options_;
@@ -185,6 +186,10 @@ class Estimator {
   std::vector<ImuSample> imu_;
   std::optional<SelfTuningMixture> mixture_;  // pseudorange_loss kind mixture
   std::optional<StrapdownAlignment> alignment_;  // strapdown mode only
+  // The newest IMU sample the alignment has taken. It takes the samples up to each epoch it is
+  // asked about, never ones that arrived ahead of that epoch, so that the alignment is the same
+  // whatever order the server receives the topics in.
+  GpsNanos alignment_fed_through_ = 0;
   OdometryBuffer odometry_;
 };
 

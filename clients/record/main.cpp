@@ -158,8 +158,13 @@ int main(int argc, char** argv) {
   std::optional<Clock::time_point> stop_at;
   if (duration_s > 0) stop_at = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
   std::string why = "signal";
+  bool said_matched = false;
   try {
     while (g_stop_signal.load() == 0) {
+      if (!said_matched && recorder->outputsMatched()) {
+        std::cerr << "canyon-record: matched a server's outputs (estimates, final states, residuals, status)\n";
+        said_matched = true;
+      }
       const auto now = Clock::now();
       if (stop_at && now >= *stop_at) {
         if (why == "signal") why = "duration";

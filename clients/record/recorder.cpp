@@ -163,6 +163,11 @@ void Recorder::handle(const canyon_v1_Status& s) {
     window_in_force_.try_emplace({rows[j].vehicle_id, s.estimators._buffer[j].estimator}, rows[j].window);
 }
 
+bool Recorder::outputsMatched() const {
+  return estimates_.matchedWriters() > 0 && finals_.matchedWriters() > 0 && residuals_.matchedWriters() > 0 &&
+         status_.matchedWriters() > 0;
+}
+
 std::size_t Recorder::poll(std::chrono::milliseconds wait) {
   std::size_t taken = 0;
   // Estimates first: FinalState and LC residuals of an epoch need its estimate (window, frame).

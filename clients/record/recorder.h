@@ -65,6 +65,10 @@ class Recorder {
   const RecorderCounts& counts() const { return counts_; }
   // Writers matched on the Estimate topic (0: no server seen yet).
   std::uint32_t matchedServers() const { return estimates_.matchedWriters(); }
+  // Whether the estimate, final-state, residual and status readers have each matched a writer.
+  // From then on nothing a matched server writes on them is missed; before, a server that has
+  // matched these readers may write samples they never see (a volatile reader starts at its match).
+  bool outputsMatched() const;
 
  private:
   struct PendingResidual {

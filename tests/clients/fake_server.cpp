@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <thread>
 
 #include "idl/bounded_string.h"
 #include "solver/geodesy.h"
@@ -35,6 +36,15 @@ FakeServer::~FakeServer() {
 bool FakeServer::waitForRecorder(std::chrono::milliseconds timeout, std::uint32_t readers) {
   return estimates_.waitForMatch(timeout, readers) && finals_.waitForMatch(timeout, readers) &&
          residuals_.waitForMatch(timeout, readers) && status_.waitForMatch(timeout, readers);
+}
+
+bool FakeServer::waitForNoRecorder(std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (estimates_.matchedReaders() + finals_.matchedReaders() + residuals_.matchedReaders() + status_.matchedReaders() > 0) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
 }
 
 bool FakeServer::waitForAcks(std::chrono::milliseconds timeout) {

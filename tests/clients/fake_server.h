@@ -29,6 +29,9 @@ class FakeServer {
 
   // Waits until `readers` readers matched each output writer that the test will use.
   bool waitForRecorder(std::chrono::milliseconds timeout, std::uint32_t readers = 1);
+  // Waits until no reader is matched to any output writer any more (a recorder that stopped has
+  // been unmatched), so that a waitForRecorder after it waits for the next recorder's readers.
+  bool waitForNoRecorder(std::chrono::milliseconds timeout);
 
   // Publishes, for epoch `time_ns`, every estimator's Estimate (position `ecef` + offsets per
   // estimator), the LC residuals (ENU) and TC residuals (two satellites), and a FinalState of

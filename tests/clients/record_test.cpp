@@ -40,11 +40,13 @@ class RecordTest : public ::testing::Test {
   }
   std::unique_ptr<test::ChildProcess> startRecorder(std::vector<std::string> extra, const std::string& log) {
     auto child = std::make_unique<test::ChildProcess>(CANYON_RECORD_EXE, recordArgs(extra), work_ + "/" + log);
-    // Ready once it says so (its readers exist, its signal handlers are in place); a recorder
-    // killed earlier may still count as matched until its lease expires, so matching alone is
-    // not enough.
-    for (int i = 0; i < 200 && child->running() && child->err().find("canyon-record: recording") == std::string::npos; ++i)
+    // Ready once it says its readers matched the server's writers (its signal handlers are in
+    // place by then) and the writers matched its readers: a volatile reader misses what is
+    // written before its own side matched, and a recorder killed earlier may still count as
+    // matched on the writers' side until its lease expires, so neither side alone is enough.
+    for (int i = 0; i < 400 && child->running() && child->err().find("canyon-record: matched") == std::string::npos; ++i)
       std::this_thread::sleep_for(50ms);
+    EXPECT_NE(child->err().find("canyon-record: matched"), std::string::npos) << "canyon-record did not match: " << child->err();
     EXPECT_TRUE(server_->waitForRecorder(10s)) << "canyon-record did not subscribe: " << child->err();
     return child;
   }
@@ -140,6 +142,9 @@ TEST_F(RecordTest, RestartWithAppendContinuesWithoutDuplicatesAndWithoutItIsRefu
   first->signal(SIGINT);
   ASSERT_EQ(first->wait(20s).value_or(-1), 0) << first->err();
   first.reset();
+  // Until the stopped recorder's readers are unmatched, they would count as the next one's
+  // (up to its 10 s lease): the epochs below would go to them alone, acked, and be lost.
+  ASSERT_TRUE(server_->waitForNoRecorder(30s));
 
   const auto refused = test::run(CANYON_RECORD_EXE, recordArgs({"--duration", "1"}), work_ + "/refused");
   EXPECT_EQ(refused.status, 1) << refused.err;

@@ -22,10 +22,13 @@ if(CANYON_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CANYON_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
-  # Every library the targets link is instrumented for coverage and checked by the sanitizers.
-  # Unoptimised by default, which halves the compile time of the estimators the targets link but
-  # never run; tests/fuzz/CMakeLists.txt optimises the decoders they fuzz (-O1).
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -O0 -gline-tables-only)
+  # The code the targets fuzz (the decoders, tests/fuzz/CMakeLists.txt names them) is instrumented
+  # for coverage, checked by the sanitizers and optimised (-O1). Everything else the targets only
+  # link (the estimators, the server) is built plain and unoptimised: instrumenting it doubled the
+  # fuzz build's time for code the fuzzers never run. The sanitizer runtimes are linked into every
+  # program; uninstrumented code runs beside them unchecked.
+  set(CANYON_FUZZ_INSTRUMENT -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -O1)
+  add_compile_options(-O0 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

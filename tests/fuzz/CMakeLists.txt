@@ -16,6 +16,7 @@ function(canyon_fuzz_target name)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   if(CANYON_FUZZ)
     add_executable(canyon-fuzz-${name} ${name}_fuzz.cpp)
+    target_compile_options(canyon-fuzz-${name} PRIVATE ${CANYON_FUZZ_INSTRUMENT})
     target_link_options(canyon-fuzz-${name} PRIVATE -fsanitize=fuzzer)
     set(exe canyon-fuzz-${name})
     add_dependencies(canyon-fuzzers ${exe})
@@ -52,18 +53,19 @@ if(CANYON_FUZZ)
   add_custom_target(canyon-fuzzers DEPENDS canyon-fuzz-seeds)
 endif()
 
-# The code the targets fuzz runs optimised, as it does in use (everything else is built -O0, see
-# the top-level CMakeLists.txt): the decoders' libraries and the two decoders inside larger ones.
+# The code the targets fuzz is instrumented and runs optimised, as it does in use (everything else
+# is built plain at -O0, see the top-level CMakeLists.txt): the decoders' libraries and the two
+# decoders inside larger ones. A decoder added elsewhere must be named here, or it is fuzzed blind.
 if(CANYON_FUZZ)
   foreach(decoder canyon_gnss canyon_log canyon_adapters canyon_sim canyon_wire_conversions canyon_record)
     if(TARGET ${decoder})
-      target_compile_options(${decoder} PRIVATE -O1)
+      target_compile_options(${decoder} PRIVATE ${CANYON_FUZZ_INSTRUMENT})
     endif()
   endforeach()
   set_source_files_properties(${CANYON_SOURCE_DIR}/solver/core/estimator_options.cpp
-                              DIRECTORY ${CANYON_SOURCE_DIR}/solver PROPERTIES COMPILE_OPTIONS -O1)
+                              DIRECTORY ${CANYON_SOURCE_DIR}/solver PROPERTIES COMPILE_OPTIONS "${CANYON_FUZZ_INSTRUMENT}")
   set_source_files_properties(${CANYON_SOURCE_DIR}/server/journal.cpp
-                              DIRECTORY ${CANYON_SOURCE_DIR}/server PROPERTIES COMPILE_OPTIONS -O1)
+                              DIRECTORY ${CANYON_SOURCE_DIR}/server PROPERTIES COMPILE_OPTIONS "${CANYON_FUZZ_INSTRUMENT}")
 endif()
 
 canyon_fuzz_target(log_reader LIBRARIES canyon::log SEEDS ${CANYON_SOURCE_DIR}/tests/data/bad_logs)

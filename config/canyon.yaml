@@ -71,7 +71,8 @@ imu:
 
 smoother:
   window: batch               # seconds, batch (unbounded), or adaptive (chosen online within adaptive_window)
-  adaptive_window:            # window: adaptive (docs/models.md, "Adaptive window"); canyon-offline reads it
+  adaptive_window:            # window: adaptive (docs/models.md, "Adaptive window"); canyon-offline and
+                              # canyon-server read it (also the bounds of canyon-ctl set-window adaptive)
     min_s: 5                  # the shortest window
     max_s: 30                 # the longest (and the start)
     step_s: 5                 # candidate lengths max_s, max_s - step_s, ..., min_s

@@ -26,7 +26,22 @@ ControlCommand controlCommandOf(wire::Command c) {
 }
 
 ControlReply replyOf(std::uint8_t estimator, const ControlOutcome& outcome, GpsNanos newest_epoch) {
-  return ControlReply{estimator, outcome.ok, outcome.reason, outcome.window, outcome.enabled, newest_epoch};
+  return ControlReply{estimator,       outcome.ok,   outcome.reason,  outcome.window,
+                      outcome.enabled, newest_epoch, outcome.adaptive};
+}
+
+// The request's bounds, each 0 taken from the session's config; step, recent part and false alarm
+// are always the config's.
+AdaptiveWindowOptions adaptiveBoundsOf(const ControlRequest& request, const VehicleSession& session) {
+  AdaptiveWindowOptions bounds = session.adaptiveWindowDefaults();
+  if (request.adaptive_min_s != 0) bounds.min_s = request.adaptive_min_s;
+  if (request.adaptive_max_s != 0) bounds.max_s = request.adaptive_max_s;
+  return bounds;
+}
+
+std::string windowName(const ControlOutcome& outcome) {
+  if (outcome.adaptive) return outcome.window->label() + " (" + adaptiveWindowLabel(*outcome.adaptive) + ")";
+  return outcome.window ? outcome.window->label() : "none";
 }
 
 std::string targetName(const ControlOrder& order) {
@@ -49,7 +64,8 @@ std::optional<Refusal> ControlDesk::check(const ControlRequest& request, const V
     return Refusal{RefusalCode::UnknownCode,
                    fmt::format("unknown estimator code {} (ekf-lc 0, ekf-tc 1, fgo-lc 2, fgo-tc 3, all 255)",
                                int{request.estimator})};
-  if (*command == wire::Command::SetWindow && !wire::windowFromWire(request.batch, request.window_s))
+  const bool adaptive = *command == wire::Command::SetWindow && request.adaptive_window;
+  if (*command == wire::Command::SetWindow && !adaptive && !wire::windowFromWire(request.batch, request.window_s))
     return Refusal{RefusalCode::InvalidValue,
                    fmt::format("window_s {} is not a number of seconds >= 0 (set batch for an unbounded window)",
                                request.window_s)};
@@ -59,6 +75,9 @@ std::optional<Refusal> ControlDesk::check(const ControlRequest& request, const V
     return Refusal{RefusalCode::BadVehicleId, fmt::format("unknown vehicle '{}' (this server serves: {})",
                                                           request.vehicle_id, known.empty() ? "none yet" : known)};
   }
+  if (adaptive)
+    if (const auto problem = adaptiveBoundsOf(request, *session).problem())
+      return Refusal{RefusalCode::InvalidValue, "adaptive window: " + *problem};
   return std::nullopt;
 }
 
@@ -88,7 +107,10 @@ ControlResponse ControlDesk::answer(const ControlRequest& request, VehicleSessio
     answer.replies.push_back(replyOf(request.estimator, now, session ? session->newestEpochTime() : 0));
   } else {
     order.command = controlCommandOf(*wire::commandFromCode(request.command));
-    if (order.command == ControlCommand::SetWindow) order.window = wire::windowFromWire(request.batch, request.window_s);
+    if (order.command == ControlCommand::SetWindow && request.adaptive_window)
+      order.adaptive = adaptiveBoundsOf(request, *session);
+    else if (order.command == ControlCommand::SetWindow)
+      order.window = wire::windowFromWire(request.batch, request.window_s);
     if (order.command == ControlCommand::GetWindow && !order.estimator) {
       // Each estimator has its own window: a get_window of all answers for each.
       for (EstimatorKind kind : kAllEstimators) {
@@ -103,7 +125,7 @@ ControlResponse ControlDesk::answer(const ControlRequest& request, VehicleSessio
         answer.refusal = Refusal{RefusalCode::InvalidValue, outcome.reason};
       } else {
         spdlog::info("vehicle '{}': {} {} -> window {}, {}", request.vehicle_id, wire::commandName(*wire::commandFromCode(request.command)),
-                     targetName(order), outcome.window ? outcome.window->label() : "none", outcome.enabled ? "enabled" : "disabled");
+                     targetName(order), windowName(outcome), outcome.enabled ? "enabled" : "disabled");
       }
     }
   }

@@ -29,6 +29,9 @@ struct ControlRequest {
   std::uint8_t command = 0;
   bool batch = false;
   double window_s = 0;
+  bool adaptive_window = false;  // set_window to the adaptive policy (batch, window_s unused)
+  double adaptive_min_s = 0;     // 0: the session's default (smoother.adaptive_window)
+  double adaptive_max_s = 0;
 };
 
 // The fields of one ControlReply (vehicle, client, request id and command echo the request).
@@ -39,6 +42,7 @@ struct ControlReply {
   std::optional<Window> window;  // in force afterwards (none for a filter)
   bool enabled = false;
   GpsNanos newest_epoch = 0;   // the vehicle's newest processed epoch (0: none, or no session)
+  std::optional<AdaptiveWindowOptions> adaptive;  // the policy's bounds when it chooses the window
 };
 
 struct ControlResponse {

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "solver/estimation/adaptive_window.h"
 #include "solver/estimation/estimator.h"
 #include "solver/window.h"
 
@@ -13,9 +14,18 @@ namespace canyon {
 enum class ControlCommand { GetWindow, SetWindow, Enable, Disable, Reset, GetProgress };
 
 struct ControlOrder {
+  // Positional like the aggregate it was ({command, estimator, window}); adaptive last.
+  ControlOrder(ControlCommand command_ = ControlCommand::GetWindow,
+               std::optional<EstimatorKind> estimator_ = std::nullopt, std::optional<Window> window_ = std::nullopt,
+               std::optional<AdaptiveWindowOptions> adaptive_ = std::nullopt)
+      : command(command_), estimator(estimator_), window(window_), adaptive(adaptive_) {}
+
   ControlCommand command = ControlCommand::GetWindow;
   std::optional<EstimatorKind> estimator;  // nullopt: all four
   std::optional<Window> window;            // SetWindow's (none for the other commands)
+  // SetWindow to the adaptive policy within these bounds (window unused); ControlDesk fills the
+  // bounds a request leaves at 0 from the config (SessionOptions::window).
+  std::optional<AdaptiveWindowOptions> adaptive;
 };
 
 struct ControlOutcome {
@@ -23,6 +33,7 @@ struct ControlOutcome {
   std::string reason;   // empty when ok
   std::optional<Window> window;  // in force afterwards (none for a filter, which has no window)
   bool enabled = false;
+  std::optional<AdaptiveWindowOptions> adaptive;  // the policy's bounds when it chooses the window
 };
 
 }  // namespace canyon

@@ -4,6 +4,7 @@
 
 #include "idl/bounded_string.h"
 #include "idl/conversions/window.h"
+#include "server/wire_outputs.h"
 #include "solver/window.h"
 
 namespace canyon {
@@ -19,6 +20,9 @@ ControlRequest controlRequestFromWire(const canyon_v1_ControlRequest& sample) {
   r.command = sample.command;
   r.batch = sample.batch;
   r.window_s = sample.window_s;
+  r.adaptive_window = sample.adaptive_window;
+  r.adaptive_min_s = sample.adaptive_min_s;
+  r.adaptive_max_s = sample.adaptive_max_s;
   return r;
 }
 
@@ -36,6 +40,7 @@ OwnedSample<canyon_v1_ControlReply> makeControlReply(const ControlRequest& reque
   out->batch = window.batch;
   out->window_s = window.window_s;
   out->enabled = reply.enabled;
+  putAdaptiveWindow(reply.adaptive, out->adaptive_window, out->adaptive_min_s, out->adaptive_max_s);
   out->time_ns = reply.newest_epoch;
   out->seq = seq;
   return out;

@@ -6,8 +6,11 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
 
 #include "solver/log/log_format.h"
 #include "solver/log/log_issue.h"
@@ -57,6 +60,40 @@ constexpr CommandName kCommands[] = {{ControlCommand::SetWindow, "set-window"},
 // A row that does not make an entry (damaged or written by something else).
 Refusal damaged(std::string reason) { return Refusal{RefusalCode::InvalidValue, std::move(reason)}; }
 
+// The whole text as a finite number, or none.
+std::optional<double> finiteNumber(std::string_view text) {
+  double value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+// An adaptive order's window field: "adaptive/MIN/MAX/STEP/RECENT/FALSE_ALARM", all of its
+// options, so that a restart with another config rebuilds the same policy.
+constexpr std::string_view kAdaptivePrefix = "adaptive/";
+
+std::string adaptiveField(const AdaptiveWindowOptions& a) {
+  return fmt::format("adaptive/{}/{}/{}/{}/{}", a.min_s, a.max_s, a.step_s, a.recent_s, a.false_alarm);
+}
+
+OrRefusal<AdaptiveWindowOptions> adaptiveFromField(const std::string& body, std::string_view field) {
+  std::vector<double> values;
+  for (std::string_view rest = field.substr(kAdaptivePrefix.size());;) {
+    const std::size_t slash = rest.find('/');
+    const std::optional<double> value = finiteNumber(rest.substr(0, slash));
+    if (!value) return damaged(fmt::format("control entry '{}': '{}' is not a number", body, rest.substr(0, slash)));
+    values.push_back(*value);
+    if (slash == std::string_view::npos) break;
+    rest = rest.substr(slash + 1);
+  }
+  if (values.size() != 5)
+    return damaged(
+        fmt::format("control entry '{}': the adaptive window is not 'adaptive/MIN/MAX/STEP/RECENT/FALSE_ALARM'", body));
+  const AdaptiveWindowOptions a{values[0], values[1], values[2], values[3], values[4]};
+  if (const auto problem = a.problem()) return damaged(fmt::format("control entry '{}': {}", body, *problem));
+  return a;
+}
+
 }  // namespace
 
 std::string journalBody(const AlignedSample& sample) {
@@ -71,8 +108,9 @@ std::string journalBody(const ControlOrder& order) {
     if (c.command == order.command) name = c.name;
   if (!name) throw std::invalid_argument("only state-changing control orders are journaled");
   const std::string target = order.estimator ? std::string(estimatorName(*order.estimator)) : "all";
-  // The window field: seconds in their shortest round-trip form, "inf" for batch, 0 for the
-  // commands that carry none.
+  // The window field: seconds in their shortest round-trip form, "inf" for batch, the adaptive
+  // options, 0 for the commands that carry none.
+  if (order.adaptive) return fmt::format("{} {} {}", name, target, adaptiveField(*order.adaptive));
   if (!order.window) return fmt::format("{} {} 0", name, target);
   if (order.window->isBatch()) return fmt::format("{} {} inf", name, target);
   return fmt::format("{} {} {}", name, target, order.window->seconds());
@@ -94,11 +132,17 @@ OrRefusal<ControlOrder> controlFromJournal(const std::string& body) {
     if (!order.estimator)
       return damaged(fmt::format("control entry '{}': unknown estimator '{}'", body, target));
   }
+  if (order.command == ControlCommand::SetWindow && window.rfind(kAdaptivePrefix, 0) == 0) {
+    OrRefusal<AdaptiveWindowOptions> adaptive = adaptiveFromField(body, window);
+    if (!adaptive) return adaptive.refusal();
+    order.adaptive = *adaptive;
+    return order;
+  }
   double seconds = std::numeric_limits<double>::infinity();
   if (window != "inf") {
-    const auto [end, ec] = std::from_chars(window.data(), window.data() + window.size(), seconds);
-    if (ec != std::errc() || end != window.data() + window.size() || !std::isfinite(seconds))
-      return damaged(fmt::format("control entry '{}': window '{}' is not a number", body, window));
+    const std::optional<double> number = finiteNumber(window);
+    if (!number) return damaged(fmt::format("control entry '{}': window '{}' is not a number", body, window));
+    seconds = *number;
   }
   if (order.command != ControlCommand::SetWindow) return order;  // the field carries nothing
   if (!(seconds >= 0))

@@ -3,9 +3,10 @@
 // restarted server (after a crash, kill -9 included) rebuilds every vehicle exactly as it was.
 //
 // What: each sample the time aligner released to the estimators (IMU, odometry, pseudorange epoch,
-// position fix, with the seq it carried), each state-changing control order (set-window, enable, disable,
-// reset), and after each step's outputs were published a "published" mark (with the Status
-// counters the samples do not give, server/input_tally.h). Replaying the entries
+// position fix, with the seq it carried), each state-changing control order (set-window, enable,
+// disable, reset; an adaptive set-window with all its options, "set-window all
+// adaptive/5/30/5/2/0.001"), and after each step's outputs were published a "published" mark
+// (with the Status counters the samples do not give, server/input_tally.h). Replaying the entries
 // in order through VehicleSession::replay gives, bit for bit, the estimators of the uninterrupted
 // run (the aligner's wall-clock decisions are already made: the journal holds their result).
 // Samples the aligner still held were not processed and not acknowledged: the client sends them

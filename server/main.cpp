@@ -68,7 +68,9 @@ int main(int argc, char** argv) {
   app.add_option("--server-id", server_id, "name in the Status samples (default canyon-server-<host>-<pid>)");
   app.add_option("-e,--estimators", estimators_text,
                  "estimators each vehicle gets, comma-separated: ekf-lc,ekf-tc,fgo-lc,fgo-tc (default: all)");
-  app.add_option("-w,--window", window_text, "FGO window in seconds, or 'batch' (sets smoother.window)");
+  app.add_option("-w,--window", window_text,
+                 "FGO window in seconds, 'batch', or 'adaptive' (within smoother.adaptive_window; sets "
+                 "smoother.window)");
   app.add_option("--retention", retention,
                  "seconds of marginalised history (and IMU) kept so the window can grow back and late epochs "
                  "can be inserted (sets retention_s)");
@@ -113,15 +115,18 @@ int main(int argc, char** argv) {
     if (!estimator_config.empty()) options.estimator_config = estimator_config;
     if (!window_text.empty()) {
       try {
-        Window::parse(window_text);
+        if (window_text != "adaptive") Window::parse(window_text);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(std::string("--window: ") + e.what());
       }
       overrides.push_back("smoother.window=" + window_text);
     }
     if (retention >= 0) overrides.push_back("retention_s=" + std::to_string(retention));
-    if (!estimator_config.empty() || !overrides.empty())
-      options.estimator = loadEstimatorOptionsWithOverrides(options.estimator_config, overrides);
+    if (!estimator_config.empty() || !overrides.empty()) {
+      const EstimatorConfig config = loadEstimatorConfigWithOverrides(options.estimator_config, overrides);
+      options.estimator = config.estimator;
+      options.window = config.window;
+    }
     if (domain >= 0) options.domain = domain;
     if (!partition.empty()) options.partition = partition;
     if (!server_id.empty()) options.server_id = server_id;

@@ -147,6 +147,7 @@ Server::Vehicle& Server::openSession(const std::string& id) {
   SessionOptions so;
   so.estimators = options_.estimators;
   so.estimator = options_.estimator;
+  so.window = options_.window;
   so.alignment = options_.alignment;
   so.latency_samples = options_.latency_samples;
   auto [it, inserted] = vehicles_.emplace(id, std::make_unique<Vehicle>(id, std::move(so)));
@@ -325,7 +326,8 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
     const bool pseudoranges = epoch.source == GnssSource::Pseudoranges;
     const char* topic = pseudoranges ? topics::kPseudorangeEpoch : topics::kPositionFix;
     for (const EstimatorOutcome& e : epoch.estimators) {
-      OutputContext context{id, e.kind, e.window, pseudoranges ? v.session.systemsSeen() : std::uint8_t{0}};
+      OutputContext context{id, e.kind, e.window, pseudoranges ? v.session.systemsSeen() : std::uint8_t{0},
+                            e.adaptive_window};
       const EpochResult& r = e.result;
       if (r.refusal) {
         diagnose(&v, topic, WireHeader{id, epoch.time, epoch.seq}, wire::diagnosticCode(r.refusal->code),
@@ -425,6 +427,7 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
       e.strapdown = states[i].strapdown;
       e.aligned = states[i].aligned_since.has_value();
       e.aligned_since_ns = states[i].aligned_since.value_or(0);
+      putAdaptiveWindow(states[i].adaptive, e.adaptive_window, e.adaptive_min_s, e.adaptive_max_s);
     }
     auto counts = [](canyon_v1_TopicCounts& out, const TopicCounts& in) {
       out.received = in.received();

@@ -92,7 +92,12 @@ std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& na
 
 EstimatorOptions loadEstimatorOptionsWithOverrides(const std::string& estimator_config,
                                                    const std::vector<std::string>& overrides) {
-  if (overrides.empty()) return estimator_config.empty() ? EstimatorOptions{} : loadEstimatorOptions(estimator_config);
+  return loadEstimatorConfigWithOverrides(estimator_config, overrides).estimator;
+}
+
+EstimatorConfig loadEstimatorConfigWithOverrides(const std::string& estimator_config,
+                                                 const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return estimator_config.empty() ? EstimatorConfig{} : loadEstimatorConfig(estimator_config);
   YAML::Node root;
   const std::string source = estimator_config.empty() ? std::string("built-in estimator defaults") : estimator_config;
   try {
@@ -134,7 +139,7 @@ EstimatorOptions loadEstimatorOptionsWithOverrides(const std::string& estimator_
   }
   YAML::Emitter out;
   out << root;
-  return parseEstimatorOptions(out.c_str(), source + " with --set overrides");
+  return parseEstimatorConfig(out.c_str(), source + " with --set overrides");
 }
 
 ServerOptions parseServerOptions(const std::string& yaml_text, const std::string& source,
@@ -167,7 +172,9 @@ ServerOptions parseServerOptions(const std::string& yaml_text, const std::string
     std::filesystem::path p(o.estimator_config);
     if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
     o.estimator_config = p.lexically_normal().string();
-    o.estimator = loadEstimatorOptions(o.estimator_config);
+    const EstimatorConfig config = loadEstimatorConfig(o.estimator_config);
+    o.estimator = config.estimator;
+    o.window = config.window;
   }
   top.count("max_vehicles", o.max_vehicles, 1);
   top.positive("status_period_s", o.status_period_s);
@@ -235,6 +242,11 @@ std::string estimatorNames(const std::vector<EstimatorKind>& kinds) {
   return out;
 }
 
+// "30 s", or "adaptive 5-30 s" when the factor graphs start adaptive.
+std::string windowLabel(const ServerOptions& o) {
+  return o.window.adaptive ? adaptiveWindowLabel(o.window.adaptive_window) : o.estimator.smoother.window.label();
+}
+
 }  // namespace
 
 std::string describeServerOptions(const ServerOptions& o) {
@@ -244,7 +256,7 @@ std::string describeServerOptions(const ServerOptions& o) {
     << "server_id: \"" << o.server_id << "\"\n"
     << "estimators: [" << estimatorNames(o.estimators) << "]\n"
     << "estimator_config: \"" << o.estimator_config << "\"\n"
-    << "  # in force: smoother.window " << o.estimator.smoother.window.label() << ", retention_s "
+    << "  # in force: smoother.window " << windowLabel(o) << ", retention_s "
     << o.estimator.retention_s << ", gnss.s_uere " << o.estimator.gnss.s_uere << ", backend "
     << (o.estimator.smoother.backend == SmootherBackend::Incremental ? "incremental" : "reference") << "\n"
     << "max_vehicles: " << o.max_vehicles << "\n"
@@ -267,7 +279,7 @@ std::string describeServerOptions(const ServerOptions& o) {
 
 std::string describeServerOptionsInline(const ServerOptions& o) {
   std::ostringstream s;
-  s << "estimators " << estimatorNames(o.estimators) << ", window " << o.estimator.smoother.window.label()
+  s << "estimators " << estimatorNames(o.estimators) << ", window " << windowLabel(o)
     << ", retention " << o.estimator.retention_s << " s, "
     << (o.estimator_config.empty() ? std::string("built-in estimator defaults") : "estimator config " + o.estimator_config)
     << ", max " << o.max_vehicles << " vehicles, IMU hold " << o.alignment.imu_hold_s << " s, reorder window "

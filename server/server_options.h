@@ -9,6 +9,7 @@
 
 #include "solver/core/estimator_options.h"
 #include "solver/estimation/estimator.h"
+#include "solver/estimation/window_config.h"
 
 namespace canyon {
 
@@ -45,6 +46,7 @@ struct ServerOptions {
   std::vector<EstimatorKind> estimators{std::begin(kAllEstimators), std::end(kAllEstimators)};
   std::string estimator_config;         // estimator YAML ("" = built-in defaults, the paper's)
   EstimatorOptions estimator;           // what estimator_config (and overrides) gave
+  WindowConfig window;                  // smoother.window: adaptive and smoother.adaptive_window of it
   std::size_t max_vehicles = 16;        // vehicles with an estimator set; more get a diagnostic
   AlignmentOptions alignment;
   JournalOptions journal;
@@ -70,6 +72,9 @@ ServerOptions parseServerOptions(const std::string& yaml_text, const std::string
 // the same checks apply. Throws std::runtime_error naming the override or key at fault.
 EstimatorOptions loadEstimatorOptionsWithOverrides(const std::string& estimator_config,
                                                    const std::vector<std::string>& overrides);
+// The same with the factor graphs' window policy (smoother.window: adaptive, smoother.adaptive_window).
+EstimatorConfig loadEstimatorConfigWithOverrides(const std::string& estimator_config,
+                                                 const std::vector<std::string>& overrides);
 
 // "ekf-lc,fgo-tc" -> kinds; throws std::runtime_error naming an unknown name or a repeat.
 std::vector<EstimatorKind> parseEstimatorList(const std::vector<std::string>& names);

@@ -16,7 +16,9 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     s.latency = LatencyWindow(options_.latency_samples);
-    if (isFactorGraph(kind)) s.window = options_.estimator.smoother.window;
+    if (!isFactorGraph(kind)) continue;
+    s.window.emplace(options_.estimator.smoother.window);
+    if (options_.window.adaptive) s.window->setAdaptive(options_.window.adaptive_window);
   }
   for (EstimatorKind kind : options_.estimators) start(kind);
 }
@@ -27,14 +29,17 @@ void VehicleSession::start(EstimatorKind kind) {
   options.imu_noise = options_.estimator.imuNoiseFor(id_);  // imu.vehicle_noise: this vehicle's IMU
   s.estimator = Estimator::create(kind, options);
   s.aligned_since.reset();
-  if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(*s.window);
+  if (s.window) {
+    s.window->restart();
+    s.window->applyTo(*s.estimator);
+  }
 }
 
 void VehicleSession::retire(EstimatorKind kind) {
   const Slot& s = slot(kind);
   if (!s.estimator || !isFactorGraph(kind)) return;
   const std::uint8_t mask = couplingOf(kind) == Coupling::Tight ? systems_seen_ : std::uint8_t{0};
-  RetiredWindow r{kind, *s.window, mask, s.estimator->heldStates()};  // a factor graph always has one
+  RetiredWindow r{kind, s.window->window(), mask, s.estimator->heldStates()};  // a factor graph always has one
   if (!r.states.empty()) retired_.push_back(std::move(r));
 }
 
@@ -138,7 +143,10 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
     if (!s.estimator || couplingOf(kind) != wanted) continue;
     EstimatorOutcome e;
     e.kind = kind;
-    e.window = s.window;
+    if (s.window) {
+      e.window = s.window->window();
+      e.adaptive_window = s.window->adaptiveBounds().has_value();
+    }
     if (const auto* pr = std::get_if<PseudorangeEpoch>(&epoch.data)) {
       e.result = s.estimator->addPseudoranges(*pr);
     } else {
@@ -149,26 +157,37 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
       s.latency.add(e.result.seconds);
       if (e.result.aligned && !s.aligned_since) s.aligned_since = e.result.time;
     }
+    if (s.window) s.window->afterEpoch(e.result, *s.estimator);  // the window of its next update
     outcome.estimators.push_back(std::move(e));
   }
   if (outcome.time > newest_epoch_time_) newest_epoch_time_ = outcome.time;
   step.epochs.push_back(std::move(outcome));
 }
 
-std::optional<Window> VehicleSession::window(EstimatorKind kind) const { return slot(kind).window; }
+std::optional<Window> VehicleSession::window(EstimatorKind kind) const {
+  const Slot& s = slot(kind);
+  if (!s.window) return std::nullopt;
+  return s.window->window();
+}
 
 const Estimator* VehicleSession::estimator(EstimatorKind kind) const { return slot(kind).estimator.get(); }
 
 ControlOutcome VehicleSession::describe(std::optional<EstimatorKind> kind) const {
   ControlOutcome out;
   out.ok = true;
+  const auto windowOf = [&](EstimatorKind k) {
+    if (const auto& policy = slot(k).window) {
+      out.window = policy->window();
+      out.adaptive = policy->adaptiveBounds();
+    }
+  };
   if (kind) {
-    out.window = slot(*kind).window;
+    windowOf(*kind);
     out.enabled = slot(*kind).estimator != nullptr;
     return out;
   }
   // All four: the window of the factor graphs (fgo-tc's when they differ), enabled if any is.
-  out.window = slot(EstimatorKind::FgoTc).window;
+  windowOf(EstimatorKind::FgoTc);
   for (EstimatorKind k : kAllEstimators) out.enabled = out.enabled || slot(k).estimator != nullptr;
   return out;
 }
@@ -193,16 +212,18 @@ ControlOutcome VehicleSession::control(const ControlOrder& order) {
     case ControlCommand::GetProgress:
       break;
     case ControlCommand::SetWindow: {
-      if (!order.window) return refuse("set_window without a window (seconds or batch)");
+      if (!order.window && !order.adaptive) return refuse("set_window without a window (seconds, batch or adaptive)");
       if (order.estimator && !isFactorGraph(*order.estimator))
         return refuse(fmt::format("{} is a filter: it has no window", estimatorName(*order.estimator)));
-      const Window window = *order.window;
+      if (order.adaptive)
+        if (const auto problem = order.adaptive->problem()) return refuse("adaptive window: " + *problem);
       for (EstimatorKind k : targets) {
-        if (!isFactorGraph(k)) continue;
         Slot& s = slot(k);
-        s.window = window;
+        if (!s.window) continue;
+        if (order.adaptive) s.window->setAdaptive(*order.adaptive);
+        else s.window->setFixed(*order.window);
         // Takes effect at the estimator's next update, i.e. before the next epoch.
-        if (FgoEstimator* fgo = FgoEstimator::asFactorGraph(s.estimator.get())) fgo->setWindow(window);
+        if (s.estimator) s.window->applyTo(*s.estimator);
       }
       break;
     }
@@ -240,7 +261,10 @@ std::vector<EstimatorState> VehicleSession::estimatorStates() const {
     EstimatorState st;
     st.kind = kind;
     st.enabled = s.estimator != nullptr;
-    st.window = s.window;
+    if (s.window) {
+      st.window = s.window->window();
+      st.adaptive = s.window->adaptiveBounds();
+    }
     st.updates = s.updates;
     st.latency_p50_s = s.latency.percentile(50);
     st.latency_p99_s = s.latency.percentile(99);

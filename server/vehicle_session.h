@@ -19,6 +19,8 @@
 #include "server/server_options.h"
 #include "server/time_aligner.h"
 #include "solver/estimation/estimator.h"
+#include "solver/estimation/window_config.h"
+#include "solver/estimation/window_policy.h"
 #include "solver/refusal.h"
 
 namespace canyon {
@@ -26,6 +28,7 @@ namespace canyon {
 struct SessionOptions {
   std::vector<EstimatorKind> estimators{std::begin(kAllEstimators), std::end(kAllEstimators)};  // enabled at start
   EstimatorOptions estimator;
+  WindowConfig window;  // adaptive: the factor graphs start adaptive; its bounds are a switch's defaults
   AlignmentOptions alignment;
   std::size_t latency_samples = 1000;
 };
@@ -35,6 +38,7 @@ struct EstimatorOutcome {
   EstimatorKind kind = EstimatorKind::EkfLc;
   EpochResult result;
   std::optional<Window> window;  // in force for this epoch (none for a filter)
+  bool adaptive_window = false;  // window was chosen by the adaptive policy
 };
 
 // One GNSS epoch processed: the outcome of every enabled estimator of its coupling.
@@ -71,6 +75,7 @@ struct EstimatorState {
   EstimatorKind kind = EstimatorKind::EkfLc;
   bool enabled = false;
   std::optional<Window> window;  // none for a filter
+  std::optional<AdaptiveWindowOptions> adaptive;  // the policy's bounds when it chooses the window
   std::size_t states = 0;
   std::size_t factors = 0;
   std::uint64_t updates = 0;
@@ -111,6 +116,8 @@ class VehicleSession {
   std::vector<EstimatorState> estimatorStates() const;  // the four kinds, in kind order
   const Estimator* estimator(EstimatorKind kind) const;  // nullptr when disabled
   std::optional<Window> window(EstimatorKind kind) const;  // none for a filter
+  // smoother.adaptive_window of the config: the bounds of a switch to adaptive that names none.
+  const AdaptiveWindowOptions& adaptiveWindowDefaults() const { return options_.window.adaptive_window; }
   GpsNanos newestEpochTime() const { return newest_epoch_time_; }
   // Bit i set: system i (GnssSystem order) appeared in this vehicle's pseudorange epochs.
   std::uint8_t systemsSeen() const { return systems_seen_; }
@@ -120,7 +127,7 @@ class VehicleSession {
  private:
   struct Slot {
     std::unique_ptr<Estimator> estimator;  // null: disabled
-    std::optional<Window> window;          // a factor graph's, kept while it is disabled; none for a filter
+    std::optional<WindowPolicy> window;    // a factor graph's, kept while it is disabled; none for a filter
     LatencyWindow latency;
     std::uint64_t updates = 0;
     std::optional<GpsNanos> aligned_since;  // the first epoch its INS was aligned at (reset by a restart)

@@ -74,6 +74,12 @@ canyon_v1_WindowState windowState(const OutputContext& c, const StateEstimate& e
 
 }  // namespace
 
+void putAdaptiveWindow(const std::optional<AdaptiveWindowOptions>& adaptive, bool& flag, double& min_s, double& max_s) {
+  flag = adaptive.has_value();
+  min_s = adaptive ? adaptive->min_s : 0;
+  max_s = adaptive ? adaptive->max_s : 0;
+}
+
 OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& c, const StateEstimate& e, std::uint64_t seq) {
   using L = StateLayout;
   OwnedSample<canyon_v1_Estimate> out;
@@ -83,6 +89,7 @@ OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& c, const State
   out->seq = seq;
   out->kind = isFactorGraph(c.kind) ? canyon_v1_KIND_NEWEST_SMOOTHED : canyon_v1_KIND_FILTERED;
   putWindow(c, out->window_s, out->batch);
+  out->adaptive_window = c.adaptive_window;
   const Vec3 position = e.state.segment<3>(L::kPosition);
   put3(out->position, position);
   put3(out->velocity, e.state.segment<3>(L::kVelocity));

@@ -10,6 +10,7 @@
 #include "idl/canyon.h"
 #include "idl/owned_sample.h"
 #include "server/gnss_epoch.h"
+#include "solver/estimation/adaptive_window.h"
 #include "solver/estimation/estimator.h"
 #include "solver/window.h"
 
@@ -21,7 +22,12 @@ struct OutputContext {
   EstimatorKind kind = EstimatorKind::EkfLc;
   std::optional<Window> window;  // none for a filter
   std::uint8_t clock_mask = 0;  // systems whose clock bias is estimated (tight coupling)
+  bool adaptive_window = false;  // window was chosen by the adaptive policy (Estimate.adaptive_window)
 };
+
+// The appended adaptive fields of ControlReply and EstimatorStatus: the flag and the bounds, all
+// false / 0 for a fixed window or a filter.
+void putAdaptiveWindow(const std::optional<AdaptiveWindowOptions>& adaptive, bool& flag, double& min_s, double& max_s);
 
 OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& context, const StateEstimate& newest,
                                              std::uint64_t seq);

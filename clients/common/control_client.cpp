@@ -62,8 +62,14 @@ ControlClient::ControlClient(const Participant& participant, ControlClientOption
 
 ControlExchange ControlClient::send(const ControlTarget& target, wire::Command command,
                                    std::optional<Window> window) {
-  if (command == wire::Command::SetWindow && !window)
-    throw std::invalid_argument("set_window needs a window (seconds or batch)");
+  return send(target, command, WindowRequest{window, std::nullopt});
+}
+
+ControlExchange ControlClient::send(const ControlTarget& target, wire::Command command,
+                                   const WindowRequest& window_request) {
+  const std::optional<Window>& window = window_request.window;
+  if (command == wire::Command::SetWindow && !window && !window_request.adaptive)
+    throw std::invalid_argument("set_window needs a window (seconds, batch or adaptive)");
   OwnedSample<canyon_v1_ControlRequest> request;
   if (target.vehicle_id.empty() || !copyBounded(request->vehicle_id, target.vehicle_id))
     throw std::invalid_argument(fmt::format("vehicle id '{}': must be 1..32 characters", target.vehicle_id));
@@ -80,6 +86,11 @@ ControlExchange ControlClient::send(const ControlTarget& target, wire::Command c
     const wire::WireWindow w = wire::windowToWire(*window);
     request->batch = w.batch;
     request->window_s = w.window_s;
+  }
+  if (window_request.adaptive) {
+    request->adaptive_window = true;
+    request->adaptive_min_s = window_request.adaptive->min_s;
+    request->adaptive_max_s = window_request.adaptive->max_s;
   }
 
   const auto deadline = Clock::now() + options_.timeout;
@@ -123,6 +134,7 @@ ControlExchange ControlClient::send(const ControlTarget& target, wire::Command c
       answer.window = wire::windowOf(reply.estimator, reply.batch, reply.window_s);
       answer.enabled = reply.enabled;
       answer.time_ns = reply.time_ns;
+      if (reply.adaptive_window) answer.adaptive = AdaptiveBounds{reply.adaptive_min_s, reply.adaptive_max_s};
       outcome.answers.push_back(std::move(answer));
       answered.insert(reply.estimator);
     }

@@ -41,6 +41,19 @@ struct ControlTarget {
   std::optional<wire::Estimator> estimator;  // nullopt: all estimators (ESTIMATOR_ALL)
 };
 
+// An adaptive window's bounds as the wire carries them (docs/dds.md). In a request a bound of 0
+// asks for the server's smoother.adaptive_window value.
+struct AdaptiveBounds {
+  double min_s = 0;
+  double max_s = 0;
+};
+
+// What a set_window asks for: a fixed window, or the adaptive policy within bounds.
+struct WindowRequest {
+  std::optional<Window> window;
+  std::optional<AdaptiveBounds> adaptive;  // set: adaptive (window unused)
+};
+
 // One reply, decoded.
 struct ControlAnswer {
   std::string estimator;  // "ekf-lc" ... "fgo-tc", "all", or "code N" for an unknown code
@@ -49,6 +62,7 @@ struct ControlAnswer {
   std::optional<Window> window;  // in force after the request; nullopt for a filter (EKF), which has none
   bool enabled = false;
   std::int64_t time_ns = 0;  // the server's newest processed epoch of the vehicle (0: none yet)
+  std::optional<AdaptiveBounds> adaptive;  // the policy's bounds when it chooses the window
 };
 
 // One request and the replies it got (or why none came).
@@ -69,6 +83,7 @@ class ControlClient {
   // characters) or a set_window without a window; DdsError when DDS fails.
   ControlExchange send(const ControlTarget& target, wire::Command command,
                       std::optional<Window> window = std::nullopt);
+  ControlExchange send(const ControlTarget& target, wire::Command command, const WindowRequest& window);
 
  private:
   ControlClientOptions options_;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "clients/ctl/json_text.h"
@@ -24,7 +25,26 @@ std::string windowJson(const std::optional<Window>& w) {
   return fmt::format("\"window_s\":{},\"batch\":{}", w->isBatch() ? "null" : jsonNumber(w->seconds()), w->isBatch());
 }
 
-std::string windowCell(const std::optional<Window>& w) { return w ? w->label() : std::string("-"); }
+// "15 s", or "15 s (adaptive 5-30 s)" when the adaptive policy chose it.
+std::string windowCell(const std::optional<Window>& w, const std::optional<AdaptiveBounds>& adaptive) {
+  if (!w) return "-";
+  if (!adaptive) return w->label();
+  return fmt::format("{} (adaptive {:g}-{:g} s)", w->label(), adaptive->min_s, adaptive->max_s);
+}
+
+// "adaptive":null for a fixed window or a filter.
+std::string adaptiveJson(const std::optional<AdaptiveBounds>& adaptive) {
+  if (!adaptive) return "\"adaptive\":null";
+  return fmt::format("\"adaptive\":{{\"min_s\":{},\"max_s\":{}}}", jsonNumber(adaptive->min_s),
+                     jsonNumber(adaptive->max_s));
+}
+
+// The window column: as wide as its widest cell, at least `narrowest`.
+template <class Row>
+std::size_t windowWidth(const std::vector<Row>& rows, std::size_t narrowest) {
+  for (const Row& r : rows) narrowest = std::max(narrowest, windowCell(r.window, r.adaptive).size());
+  return narrowest;
+}
 
 std::string countsJson(const TopicCountsView& c) {
   return fmt::format("{{\"received\":{},\"rejected\":{},\"lost\":{}}}", c.received, c.rejected, c.lost);
@@ -55,10 +75,11 @@ std::string controlTable(const std::string& command, const ControlTarget& target
   std::string out;
   if (outcome.result != ControlExchange::Result::Answered) return out;
   out += fmt::format("{} for vehicle {} (request {})\n", command, target.vehicle_id, outcome.request_id);
-  out += fmt::format("  {:<9} {:<8} {:<10} {:<8} {}\n", "estimator", "result", "window", "enabled", "reason");
+  const std::size_t width = windowWidth(outcome.answers, 10);
+  out += fmt::format("  {:<9} {:<8} {:<{}} {:<8} {}\n", "estimator", "result", "window", width, "enabled", "reason");
   for (const ControlAnswer& a : outcome.answers)
-    out += fmt::format("  {:<9} {:<8} {:<10} {:<8} {}\n", a.estimator, a.ok ? "ok" : "refused",
-                       windowCell(a.window), a.enabled ? "yes" : "no", a.reason);
+    out += fmt::format("  {:<9} {:<8} {:<{}} {:<8} {}\n", a.estimator, a.ok ? "ok" : "refused",
+                       windowCell(a.window, a.adaptive), width, a.enabled ? "yes" : "no", a.reason);
   return out;
 }
 
@@ -66,8 +87,8 @@ std::string controlJson(const std::string& command, const ControlTarget& target,
   std::string replies;
   for (const ControlAnswer& a : outcome.answers) {
     if (!replies.empty()) replies += ",";
-    replies += fmt::format("{{\"estimator\":{},\"ok\":{},\"reason\":{},{},\"enabled\":{}}}", jsonString(a.estimator),
-                           a.ok, jsonString(a.reason), windowJson(a.window), a.enabled);
+    replies += fmt::format("{{\"estimator\":{},\"ok\":{},\"reason\":{},{},\"enabled\":{},{}}}", jsonString(a.estimator),
+                           a.ok, jsonString(a.reason), windowJson(a.window), a.enabled, adaptiveJson(a.adaptive));
   }
   return fmt::format("{{\"command\":{},\"vehicle\":{},\"request_id\":{},\"result\":\"{}\",\"ok\":{},\"replies\":[{}]}}\n",
                      jsonString(command), jsonString(target.vehicle_id), outcome.request_id,
@@ -84,13 +105,14 @@ std::string statusTable(const std::vector<StatusView>& statuses, const std::stri
     }
     out += fmt::format("vehicle {}  server {}  data time {:.3f} s (GPS)  uptime {:.1f} s  memory {}  status #{}\n",
                        s.vehicle_id, s.server_id, s.time_ns * 1e-9, s.uptime_s, mebibytes(s.memory_bytes), s.seq);
-    out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12} {:>12}  {}\n", "estimator", "enabled", "window",
-                       "states", "factors", "updates", "p50 us", "p99 us", "INS aligned");
+    const std::size_t width = windowWidth(s.estimators, 9);
+    out += fmt::format("  {:<9} {:<7} {:>{}} {:>7} {:>8} {:>9} {:>12} {:>12}  {}\n", "estimator", "enabled", "window",
+                       width, "states", "factors", "updates", "p50 us", "p99 us", "INS aligned");
     for (const EstimatorStatusView& e : s.estimators) {
       if (!selected(e, estimator)) continue;
-      out += fmt::format("  {:<9} {:<7} {:>9} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}  {}\n", e.estimator,
-                         e.enabled ? "yes" : "no", windowCell(e.window), e.states, e.factors, e.updates,
-                         e.latency_p50_us, e.latency_p99_us, insCell(e));
+      out += fmt::format("  {:<9} {:<7} {:>{}} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}  {}\n", e.estimator,
+                         e.enabled ? "yes" : "no", windowCell(e.window, e.adaptive), width, e.states, e.factors,
+                         e.updates, e.latency_p50_us, e.latency_p99_us, insCell(e));
     }
     out += fmt::format("  {:<18} {:>10} {:>10} {:>10}\n", "input topic", "received", "rejected", "lost");
     const std::pair<const char*, const TopicCountsView*> topics[] = {
@@ -110,9 +132,9 @@ std::string statusJson(const std::vector<StatusView>& statuses, const std::strin
       if (!rows.empty()) rows += ",";
       rows += fmt::format(
           "{{\"estimator\":{},\"enabled\":{},{},\"states\":{},\"factors\":{},\"updates\":{},\"latency_p50_us\":{},"
-          "\"latency_p99_us\":{},{}}}",
+          "\"latency_p99_us\":{},{},{}}}",
           jsonString(e.estimator), e.enabled, windowJson(e.window), e.states, e.factors, e.updates,
-          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us), insJson(e));
+          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us), insJson(e), adaptiveJson(e.adaptive));
     }
     if (!items.empty()) items += ",";
     items += fmt::format(

@@ -4,13 +4,15 @@
 // JSON of a control request:
 //   {"command":"set_window","vehicle":"car1","request_id":1,"result":"answered"|"no_server"|"no_reply",
 //    "ok":true,"replies":[{"estimator":"fgo-tc","ok":true,"reason":"","window_s":30,"batch":false,
-//    "enabled":true}]}
+//    "enabled":true,"adaptive":null}]}
 // JSON of status: {"statuses":[{"vehicle":...,"server":...,"time_ns":...,"seq":...,"uptime_s":...,
 //   "memory_bytes":...,"estimators":[{"estimator","enabled","window_s","batch","states","factors",
-//   "updates","latency_p50_us","latency_p99_us","ins"}],"imu":{"received","rejected","lost"},
+//   "updates","latency_p50_us","latency_p99_us","ins","adaptive"}],"imu":{"received","rejected","lost"},
 //   "pseudorange_epoch":{...},"position_fix":{...}}]}
 // "ins" is null without a strapdown INS, else {"aligned":bool,"aligned_since_ns":GPS ns or null}
 // (the table's "INS aligned" column: "-", "no", or "since T s").
+// "adaptive" is null for a fixed window, else {"min_s":5,"max_s":30}: the adaptive policy chose
+// window_s within these bounds (the tables: "15 s (adaptive 5-30 s)").
 // A batch window prints as window_s null and batch true; an EKF (no window) as both null, and as
 // "-" in the tables.
 #include <string>

@@ -1,5 +1,5 @@
 // canyon-ctl: controls a running canyon-server over DDS: get or set the FGO window of a vehicle's
-// estimators (seconds or batch), enable or disable estimators, reset a vehicle, and show the
+// estimators (seconds, batch or adaptive), enable or disable estimators, reset a vehicle, and show the
 // server's last status. Tables for people, --json for scripts.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -13,6 +13,7 @@
 #include "clients/common/control_client.h"
 #include "clients/ctl/ctl_report.h"
 #include "clients/ctl/status_query.h"
+#include "clients/ctl/window_argument.h"
 #include "idl/dds.h"
 
 namespace {
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
       "  canyon-ctl --vehicle car1 get-window\n"
       "  canyon-ctl --vehicle car1 --estimator fgo-tc set-window 10\n"
       "  canyon-ctl --vehicle car1 set-window batch --json\n"
+      "  canyon-ctl --vehicle car1 --estimator fgo-tc set-window adaptive --min 5 --max 30\n"
       "  canyon-ctl status");
   app.fallthrough();
   app.require_subcommand(1, 1);
@@ -68,7 +70,13 @@ int main(int argc, char** argv) {
   app.add_subcommand("get-window", "print the window in force");
   CLI::App* set_window = app.add_subcommand("set-window", "set the window (takes effect before the next epoch)");
   std::string window_text;
-  set_window->add_option("window", window_text, "seconds (>= 0) or 'batch' (unbounded)")->required();
+  std::optional<double> adaptive_min_s, adaptive_max_s;
+  set_window->add_option("window", window_text, "seconds (>= 0), 'batch' (unbounded) or 'adaptive' (the adaptive "
+                                                "window policy chooses it after each epoch)")->required();
+  set_window->add_option("--min", adaptive_min_s, "adaptive: the shortest window in seconds (default: the server's "
+                                                  "smoother.adaptive_window.min_s)");
+  set_window->add_option("--max", adaptive_max_s, "adaptive: the longest window in seconds (default: the server's "
+                                                  "smoother.adaptive_window.max_s)");
   app.add_subcommand("enable", "enable the estimator(s)");
   app.add_subcommand("disable", "disable the estimator(s)");
   app.add_subcommand("reset", "reset the vehicle's estimator(s): they start again from the next epoch");
@@ -82,10 +90,10 @@ int main(int argc, char** argv) {
   }
   const std::string command = app.get_subcommands().front()->get_name();
 
-  std::optional<Window> window;
+  WindowRequest window;
   if (command == "set-window") {
     try {
-      window = Window::parse(window_text);
+      window = parseWindowArgument(window_text, adaptive_min_s, adaptive_max_s);
     } catch (const std::invalid_argument& e) {
       return fail(kExitUsage, std::string("set-window: ") + e.what());
     }

@@ -34,6 +34,7 @@ StatusView statusView(const canyon_v1_Status& status) {
     row.estimator = known ? std::string(wire::estimatorName(*known)) : fmt::format("code {}", e.estimator);
     row.enabled = e.enabled;
     row.window = wire::windowOf(e.estimator, e.batch, e.window_s);
+    if (e.adaptive_window && row.window) row.adaptive = AdaptiveBounds{e.adaptive_min_s, e.adaptive_max_s};
     row.states = e.states;
     row.factors = e.factors;
     row.updates = e.updates;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "clients/common/control_client.h"
 #include "idl/dds.h"
 #include "solver/window.h"
 
@@ -16,6 +17,7 @@ struct EstimatorStatusView {
   std::string estimator;  // "ekf-lc" ... or "code N"
   bool enabled = false;
   std::optional<Window> window;  // nullopt for a filter (EKF), which has none
+  std::optional<AdaptiveBounds> adaptive;  // the policy's bounds when it chooses the window
   std::uint64_t states = 0, factors = 0, updates = 0;
   double latency_p50_us = 0, latency_p99_us = 0;
   bool strapdown = false;                      // the strapdown INS (false from a server before it)

@@ -85,6 +85,7 @@ RecordedEstimate estimateRow(const canyon_v1_Estimate& s) {
     for (int j = 0; j < 3; ++j) cov(i, j) = s.position_covariance[3 * i + j];
   if (cov.allFinite()) row.position_covariance = cov;  // NaN on the wire: not computed
   row.window = windowOf(row.estimator, s.batch, s.window_s, "Estimate");
+  row.adaptive_window = row.window && s.adaptive_window;
   row.attitude = recordedAttitude(s);
   return checked(std::move(row));
 }

@@ -226,7 +226,8 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
     // (solver/estimation/window_config.h): loadEstimatorConfig reads them and hands the rest here.
     s.child("adaptive_window");
     if (window == "adaptive")
-      s.fail("smoother.window", "adaptive is read by the window policy (canyon-offline); here: seconds >= 0 or \"batch\"");
+      s.fail("smoother.window",
+             "adaptive is read by the window policy (canyon-offline, canyon-server); here: seconds >= 0 or \"batch\"");
     if (!window.empty()) {
       try {
         o.smoother.window = Window::parse(window);

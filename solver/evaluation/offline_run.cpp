@@ -8,7 +8,7 @@
 #include <map>
 #include <memory>
 
-#include "solver/estimation/fgo_estimator.h"
+#include "solver/estimation/window_policy.h"
 
 namespace canyon {
 
@@ -51,18 +51,18 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     if (fresh) smoothed.push_back(s);
     else smoothed[at->second] = s;
   };
-  // A factor graph's adaptive policy, when its window is adaptive: after each epoch it chooses the
-  // window of the next update, applied through the smoother's setWindow.
-  std::vector<std::optional<AdaptiveWindow>> adaptive(run_options.estimators.size());
+  // Each factor graph's window policy (fixed, or adaptive choosing it after each epoch); none for a filter.
+  std::vector<std::optional<WindowPolicy>> policies;
   const auto setWindow = [&](size_t i, Window window, const std::optional<AdaptiveWindowOptions>& bounds) {
-    FgoEstimator* fgo = FgoEstimator::asFactorGraph(estimators[i].get());
-    if (!fgo) return;
-    adaptive[i].reset();
-    if (bounds) adaptive[i].emplace(*bounds);
-    fgo->setWindow(bounds ? adaptive[i]->window() : window);
+    if (!policies[i]) return;
+    if (bounds) policies[i]->setAdaptive(*bounds);
+    else policies[i]->setFixed(window);
+    policies[i]->applyTo(*estimators[i]);
   };
   for (EstimatorKind k : run_options.estimators) {
     estimators.push_back(Estimator::create(k, options));
+    policies.emplace_back();
+    if (isFactorGraph(k)) policies.back().emplace(options.smoother.window);
     const size_t i = estimators.size() - 1;
     if (run_options.adaptive_window) setWindow(i, Window::batch(), run_options.adaptive_window);
     else if (run_options.window) setWindow(i, *run_options.window, std::nullopt);
@@ -81,7 +81,8 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     run.residuals.push_back(r.residuals);
     run.iterations.push_back(r.iterations);
     if (const std::optional<Window> w = estimators[i]->window()) run.windows.push_back(*w);
-    if (adaptive[i]) FgoEstimator::asFactorGraph(estimators[i].get())->setWindow(adaptive[i]->addEpoch(r));
+    if (policies[i]) run.adaptive_windows.push_back(policies[i]->adaptiveBounds().has_value());
+    if (policies[i]) policies[i]->afterEpoch(r, *estimators[i]);
     if (!r.converged) ++run.unconverged;
     for (const StateEstimate& d : r.departed) keepSmoothed(i, d);
     if (observer) observer(run.kind, r);
@@ -129,7 +130,7 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
   for (size_t i = 0; i < estimators.size(); ++i) {
     EstimatorRun& run = out.runs[i];
     run.window = estimators[i]->window();
-    if (adaptive[i]) run.adaptive_window = adaptive[i]->options();
+    if (policies[i]) run.adaptive_window = policies[i]->adaptiveBounds();
     if (isFactorGraph(run.kind)) {
       for (const StateEstimate& s : estimators[i]->heldStates()) keepSmoothed(i, s);
     } else {

@@ -22,6 +22,7 @@ struct EstimatorRun {
   std::optional<Window> window;           // in force at the end (none for a filter)
   std::optional<AdaptiveWindowOptions> adaptive_window;  // FGO: adaptive at the end, within these bounds
   std::vector<Window> windows;            // FGO: the window each processed epoch's update used
+  std::vector<bool> adaptive_windows;     // FGO: per processed epoch, whether the adaptive policy chose it
   std::vector<StateEstimate> realtime;    // newest state at each processed epoch
   std::vector<StateEstimate> smoothed;    // final estimate of every state (FGO); equals realtime for the EKF
   std::vector<EpochResiduals> residuals;  // at the real-time estimate, one per processed epoch

@@ -108,6 +108,7 @@ Recording recordingOf(const OfflineRun& run, const std::vector<LogRecord>& input
       out.estimates.push_back(estimateRow(r.realtime[i], r, EstimateRowKind::RealTime, systems, options.vehicle_id));
       // The window that epoch's update used, as the server's Estimate says it.
       if (i < r.windows.size()) out.estimates.back().window = r.windows[i];
+      if (i < r.adaptive_windows.size()) out.estimates.back().adaptive_window = r.adaptive_windows[i];
     }
     if (isFactorGraph(r.kind))
       for (const StateEstimate& s : r.smoothed)
@@ -169,6 +170,7 @@ std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& 
         run.realtime.push_back(std::move(s));
         run.window = e.window;
         if (e.window) run.windows.push_back(*e.window);
+        if (e.window) run.adaptive_windows.push_back(e.adaptive_window);
       } else if (const auto again = final_at.find(e.time); again != final_at.end()) {
         run.smoothed[again->second] = std::move(s);  // restored by a window that grew back: the last is final
       } else {

@@ -48,6 +48,7 @@ struct RecordedEstimate {
   std::optional<Mat3> position_covariance;              // ECEF, m^2 (symmetric)
   std::optional<Window> window;                         // in force; none for a filter
   std::optional<RecordedAttitude> attitude;             // strapdown INS only
+  bool adaptive_window = false;                         // window was chosen by the adaptive policy
 };
 
 // A residual row. system is nullopt for a loosely coupled axis (letter L in the file); prn is

@@ -102,6 +102,10 @@ RecordedEstimate estimateRow(const CsvTableReader& t) {
   }
   e.window = windowCell(t, e.estimator);
   e.attitude = attitudeCells(t);
+  // 1: the adaptive policy chose the window; empty or absent (older recordings): 0.
+  const std::optional<std::uint64_t> adaptive = t.optionalCount("adaptive_window");
+  if (adaptive && *adaptive > 1) t.failAt("adaptive_window", fmt::format("{} is neither 0 nor 1", *adaptive));
+  e.adaptive_window = adaptive.value_or(0) == 1;
   checkRow(t, e);
   return e;
 }

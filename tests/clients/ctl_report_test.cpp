@@ -3,10 +3,13 @@
 // vehicle yet gets a line of its own instead of an empty vehicle table.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "clients/ctl/ctl_report.h"
+#include "clients/ctl/window_argument.h"
 #include "solver/window.h"
 
 namespace canyon {
@@ -97,6 +100,84 @@ TEST(CtlReport, AServerWithoutVehiclesGetsALineOfItsOwn) {
   const std::string table = statusTable({idle}, "all");
   EXPECT_NE(table.find("server srv  serves no vehicle yet  uptime 12.5 s"), std::string::npos) << table;
   EXPECT_EQ(table.find("input topic"), std::string::npos) << table;
+}
+
+// fgo-tc's window of 15 s was chosen by the adaptive policy within 5-30 s.
+StatusView adaptiveStatus() {
+  StatusView s = vehicleStatus();
+  s.estimators[2].window = Window::ofSeconds(15);
+  s.estimators[2].adaptive = AdaptiveBounds{5, 30};
+  return s;
+}
+
+TEST(CtlReport, StatusTableShowsTheAdaptiveBoundsBesideTheWindowInForce) {
+  const std::string table = statusTable({adaptiveStatus()}, "all");
+  const std::string adaptive = rowOf(table, "fgo-tc"), fixed = rowOf(table, "fgo-lc");
+  EXPECT_NE(adaptive.find(" 15 s (adaptive 5-30 s) "), std::string::npos) << table;
+  EXPECT_EQ(fixed.find("adaptive"), std::string::npos) << table;
+  EXPECT_EQ(adaptive.size(), fixed.size()) << "the window column widens for every row:\n" << table;
+}
+
+TEST(CtlReport, JsonGivesTheAdaptiveBoundsAndKeepsTheWindowKeys) {
+  const std::string json = statusJson({adaptiveStatus()}, "all");
+  EXPECT_NE(json.find("\"estimator\":\"fgo-tc\",\"enabled\":true,\"window_s\":15,\"batch\":false"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"adaptive\":{\"min_s\":5,\"max_s\":30}}"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"ins\":null,\"adaptive\":null}"), std::string::npos) << "fixed windows: null\n" << json;
+
+  ControlExchange exchange;
+  exchange.result = ControlExchange::Result::Answered;
+  exchange.request_id = 3;
+  ControlAnswer answer;
+  answer.estimator = "fgo-tc";
+  answer.ok = true;
+  answer.window = Window::ofSeconds(20);
+  answer.enabled = true;
+  answer.adaptive = AdaptiveBounds{4.5, 20};
+  exchange.answers = {answer};
+  const ControlTarget target{"car9", wire::Estimator::FgoTc};
+  const std::string reply = controlJson("set-window", target, exchange);
+  EXPECT_NE(reply.find("\"window_s\":20,\"batch\":false,\"enabled\":true,\"adaptive\":{\"min_s\":4.5,\"max_s\":20}"),
+            std::string::npos)
+      << reply;
+  EXPECT_NE(controlTable("set-window", target, exchange).find("20 s (adaptive 4.5-20 s)"), std::string::npos);
+}
+
+TEST(CtlWindowArgument, AdaptiveTakesOptionalBoundsAndZeroAsksForTheServers) {
+  const WindowRequest plain = parseWindowArgument("adaptive", std::nullopt, std::nullopt);
+  ASSERT_TRUE(plain.adaptive);
+  EXPECT_FALSE(plain.window);
+  EXPECT_EQ(plain.adaptive->min_s, 0);
+  EXPECT_EQ(plain.adaptive->max_s, 0);
+  const WindowRequest bounded = parseWindowArgument("adaptive", 5.0, 30.0);
+  ASSERT_TRUE(bounded.adaptive);
+  EXPECT_EQ(bounded.adaptive->min_s, 5);
+  EXPECT_EQ(bounded.adaptive->max_s, 30);
+  EXPECT_EQ(parseWindowArgument("adaptive", std::nullopt, 12.0).adaptive->max_s, 12);
+  const WindowRequest fixed = parseWindowArgument("10", std::nullopt, std::nullopt);
+  EXPECT_EQ(fixed.window, Window::ofSeconds(10));
+  EXPECT_FALSE(fixed.adaptive);
+  EXPECT_EQ(parseWindowArgument("batch", std::nullopt, std::nullopt).window, Window::batch());
+}
+
+TEST(CtlWindowArgument, BoundsThatTheWireCannotCarryOrWithoutAdaptiveAreRefused) {
+  const auto messageOf = [](const std::string& window, std::optional<double> min_s, std::optional<double> max_s) {
+    try {
+      parseWindowArgument(window, min_s, max_s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(messageOf("adaptive", 0.0, std::nullopt).find("--min 0: must be a positive number"), std::string::npos);
+  EXPECT_NE(messageOf("adaptive", std::nullopt, -3.0).find("--max -3: must be a positive"), std::string::npos);
+  EXPECT_NE(messageOf("adaptive", std::nan(""), std::nullopt).find("--min nan"), std::string::npos);
+  EXPECT_NE(messageOf("10", 5.0, std::nullopt).find("bound an adaptive window only, not '10'"), std::string::npos);
+  EXPECT_NE(messageOf("soon", std::nullopt, std::nullopt).find("not a window"), std::string::npos);
+  // The rules of the bounds themselves (min < max, min above recent_s) are the server's: it knows
+  // its recent_s, and its refusal names the rule.
+  EXPECT_EQ(messageOf("adaptive", 30.0, 5.0), "accepted");
 }
 
 }  // namespace

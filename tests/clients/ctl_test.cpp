@@ -130,6 +130,12 @@ TEST_F(CtlTest, BadCommandLinesExitTwoWithAMessage) {
   EXPECT_NE(r.err.find("--vehicle is required"), std::string::npos) << r.err;
   r = ctl({"--vehicle", vehicle_, "--estimator", "kalman", "reset"});
   EXPECT_EQ(r.status, 2);
+  r = ctl({"--vehicle", vehicle_, "set-window", "10", "--min", "5"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bound an adaptive window only"), std::string::npos) << r.err;
+  r = ctl({"--vehicle", vehicle_, "set-window", "adaptive", "--max", "0"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--max 0: must be a positive number of seconds"), std::string::npos) << r.err;
   EXPECT_EQ(server_->requestsAnswered(), 0u);  // nothing reached the server
 }
 

@@ -42,6 +42,16 @@ TEST(WireRows, EkfEstimateHasNoWindowWhateverTheWireSays) {
   EXPECT_FALSE(estimateRow(*s).window.has_value());
 }
 
+TEST(WireRows, AnEstimateSaysWhetherTheAdaptivePolicyChoseItsWindowAFilterNever) {
+  auto s = sampleEstimate(canyon_v1_ESTIMATOR_FGO_LC);
+  EXPECT_FALSE(estimateRow(*s).adaptive_window);
+  s->adaptive_window = true;
+  EXPECT_TRUE(estimateRow(*s).adaptive_window);
+  auto ekf = sampleEstimate(canyon_v1_ESTIMATOR_EKF_TC);
+  ekf->adaptive_window = true;
+  EXPECT_FALSE(estimateRow(*ekf).adaptive_window) << "a filter has no window to choose";
+}
+
 TEST(WireRows, ClockMaskSelectsTheEstimatedClocks) {
   auto s = sampleEstimate(canyon_v1_ESTIMATOR_EKF_TC);
   s->clock_mask = 0b0101;  // GPS, Galileo

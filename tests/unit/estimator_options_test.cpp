@@ -164,8 +164,8 @@ TEST(EstimatorOptions, BadInputNamesTheKeyAndReason) {
   EXPECT_EQ(message("smoother: {window: -3}"),
             "cfg.yaml: smoother.window: must be a number of seconds >= 0 or \"batch\"");
   EXPECT_EQ(message("smoother: {window: adaptive}"),
-            "cfg.yaml: smoother.window: adaptive is read by the window policy (canyon-offline); here: seconds >= 0 or "
-            "\"batch\"");
+            "cfg.yaml: smoother.window: adaptive is read by the window policy (canyon-offline, canyon-server); here: "
+            "seconds >= 0 or \"batch\"");
   EXPECT_EQ(message("gnss: {pseudorange_loss: {kind: tukey}}"),
             "cfg.yaml: gnss.pseudorange_loss.kind: must be none, huber, cauchy or mixture");
   EXPECT_EQ(message("gnss: {fix_loss: {kind: mixture}}"), "cfg.yaml: gnss.fix_loss.kind: must be none, huber or cauchy");

@@ -266,12 +266,18 @@ TEST_P(MalformedEstimates, AreRejectedWithFileLineAndReason) {
 std::string withRow(const std::string& row) { return estimatesHeader() + kGoodEstimate + row + "\n"; }
 
 // A row with the attitude columns (qw .. bg_var_z) after the version-1 cells: a 90 deg turn
-// about the ECEF z axis unless `attitude` says otherwise.
+// about the ECEF z axis unless `attitude` says otherwise; adaptive_window, the last column, empty.
 const char* kGoodAttitude = "0.7071067811865476,0,0,0.7071067811865476,,,,1e-4,1e-4,1e-3,1e-3,0,0,,,";
 std::string withAttitude(const std::string& attitude) {
   return fullEstimatesHeader() + "car,ekf-lc,realtime,1000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," +
-         kGoodAttitude + "\n" + "car,ekf-lc,realtime,2000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," + attitude +
-         "\n";
+         kGoodAttitude + ",\n" + "car,ekf-lc,realtime,2000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," + attitude +
+         ",\n";
+}
+
+// A row with every column: no attitude, then adaptive_window `adaptive`.
+std::string withAdaptive(const std::string& adaptive) {
+  return fullEstimatesHeader() + "car,fgo-tc,realtime,1000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,15," +
+         std::string(16, ',') + adaptive + "\n";
 }
 
 TEST(Recording, AnEstimatesTableFromBeforeTheAttitudeColumnsStillReads) {
@@ -286,6 +292,34 @@ TEST(Recording, AnEstimatesTableFromBeforeTheAttitudeColumnsStillReads) {
   EXPECT_EQ(both[1].attitude->gyro_bias, Vec3(1e-3, 0, 0));
   EXPECT_FALSE(both[1].attitude->roll_pitch_yaw.has_value());
 }
+
+TEST(Recording, TheAdaptiveWindowFlagReadsBackAndIsFalseWhenAbsentOrEmpty) {
+  std::istringstream adaptive(withAdaptive("1")), fixed(withAdaptive("0")), empty(withAdaptive(""));
+  EXPECT_TRUE(readEstimates(adaptive, "estimates.csv").at(0).adaptive_window);
+  EXPECT_FALSE(readEstimates(fixed, "estimates.csv").at(0).adaptive_window);
+  EXPECT_FALSE(readEstimates(empty, "estimates.csv").at(0).adaptive_window);
+  std::istringstream older(estimatesHeader() + kGoodEstimate);
+  EXPECT_FALSE(readEstimates(older, "estimates.csv").at(0).adaptive_window) << "a recording from before the column";
+
+  TempDir dir;
+  Recording written = sampleRecording();
+  written.estimates[0].adaptive_window = true;
+  {
+    RecordingWriter w(dir.str());
+    w.write(written);
+    w.close();
+  }
+  const Recording read = readRecording(dir.str());
+  ASSERT_EQ(read.estimates.size(), written.estimates.size());
+  EXPECT_TRUE(read.estimates[0].adaptive_window);
+  EXPECT_FALSE(read.estimates[1].adaptive_window);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RecordingAdaptiveWindow, MalformedEstimates,
+    ::testing::Values(BadRow{"AdaptiveFlagNotZeroOrOne", withAdaptive("2"), 2, "adaptive_window: 2 is neither 0 nor 1"},
+                      BadRow{"AdaptiveFlagNotANumber", withAdaptive("yes"), 2, "adaptive_window"}),
+    [](const auto& info) { return info.param.name; });
 
 INSTANTIATE_TEST_SUITE_P(
     RecordingAttitude, MalformedEstimates,

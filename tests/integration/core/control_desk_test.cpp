@@ -57,6 +57,60 @@ TEST(ControlDesk, SetWindowIsExecutedAndTheReplySaysTheWindowNowInForce) {
   EXPECT_EQ(session.window(EstimatorKind::FgoLc), Window::ofSeconds(30.0));
 }
 
+ControlRequest setAdaptive(std::uint8_t estimator, double min_s, double max_s, std::uint64_t id) {
+  ControlRequest r = request(canyon_v1_COMMAND_SET_WINDOW, estimator, id);
+  r.adaptive_window = true;
+  r.adaptive_min_s = min_s;
+  r.adaptive_max_s = max_s;
+  r.window_s = -1;  // unused by an adaptive request
+  return r;
+}
+
+TEST(ControlDesk, AdaptiveTakesTheBoundsGivenAndTheConfigsForTheOthers) {
+  SessionOptions options = defaults();
+  options.window.adaptive_window.min_s = 6;
+  options.window.adaptive_window.max_s = 24;
+  options.window.adaptive_window.step_s = 3;
+  VehicleSession session("car", options);
+  ControlDesk desk;
+  const ControlResponse r = desk.answer(setAdaptive(canyon_v1_ESTIMATOR_FGO_TC, 0, 12, 1), &session, kServed);
+  ASSERT_EQ(r.replies.size(), 1u);
+  EXPECT_FALSE(r.refusal.has_value()) << r.refusal->reason;
+  ASSERT_TRUE(r.replies[0].ok) << r.replies[0].reason;
+  ASSERT_TRUE(r.replies[0].adaptive);
+  EXPECT_EQ(r.replies[0].adaptive->min_s, 6) << "0: the config's";
+  EXPECT_EQ(r.replies[0].adaptive->max_s, 12);
+  EXPECT_EQ(r.replies[0].adaptive->step_s, 3) << "the step is always the config's";
+  EXPECT_EQ(r.replies[0].window, Window::ofSeconds(12)) << "it starts at its longest";
+  EXPECT_EQ(session.estimator(EstimatorKind::FgoTc)->window(), Window::ofSeconds(12));
+  EXPECT_FALSE(session.estimatorStates()[static_cast<std::size_t>(EstimatorKind::FgoLc)].adaptive);
+}
+
+TEST(ControlDesk, AdaptiveWithBadBoundsIsRefusedNamingTheRuleAndChangesNothing) {
+  VehicleSession session("car", defaults());
+  ControlDesk desk;
+  const auto refused = [&](double min_s, double max_s, std::uint64_t id) {
+    const ControlResponse r = desk.answer(setAdaptive(canyon_v1_ESTIMATOR_FGO_TC, min_s, max_s, id), &session, kServed);
+    EXPECT_TRUE(r.refusal.has_value());
+    EXPECT_EQ(r.replies.size(), 1u);
+    EXPECT_FALSE(r.replies[0].ok);
+    EXPECT_FALSE(r.replies[0].adaptive);
+    EXPECT_EQ(r.replies[0].window, Window::ofSeconds(30.0)) << "the reply says what is still in force";
+    EXPECT_EQ(r.replies[0].reason, r.refusal ? r.refusal->reason : "");
+    return r.replies[0].reason;
+  };
+  EXPECT_NE(refused(20, 10, 1).find("adaptive window: max_s 10 must be a number of seconds >= min_s 20"),
+            std::string::npos);
+  EXPECT_NE(refused(1.5, 10, 2).find("recent_s 2 must be positive and below min_s 1.5"), std::string::npos);
+  EXPECT_NE(refused(-4, 10, 3).find("min_s -4 must be a positive number"), std::string::npos);
+  EXPECT_NE(refused(5, std::numeric_limits<double>::infinity(), 4).find("max_s inf"), std::string::npos);
+  EXPECT_EQ(session.estimator(EstimatorKind::FgoTc)->window(), Window::ofSeconds(30));
+  EXPECT_FALSE(session.estimatorStates()[static_cast<std::size_t>(EstimatorKind::FgoTc)].adaptive);
+  const ControlResponse ekf = desk.answer(setAdaptive(canyon_v1_ESTIMATOR_EKF_LC, 5, 30, 5), &session, kServed);
+  EXPECT_FALSE(ekf.replies[0].ok);
+  EXPECT_NE(ekf.replies[0].reason.find("ekf-lc is a filter"), std::string::npos) << ekf.replies[0].reason;
+}
+
 TEST(ControlDesk, BatchTravelsAsTheFlagNotAsAWindowS) {
   VehicleSession session("car", defaults());
   ControlDesk desk;

@@ -10,6 +10,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 #include "server/journal.h"
@@ -249,18 +250,61 @@ std::vector<EpochOutcome> feed(VehicleSession& session, const std::vector<LogRec
   return out;
 }
 
-TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOriginal) {
+TEST_F(JournalTest, AnAdaptiveWindowOrderReadsBackWithAllItsOptions) {
+  const AdaptiveWindowOptions a{4.5, 21.25, 0.1, 1.5, 3e-4};  // min, max, step, recent, false alarm
+  const ControlOrder order{ControlCommand::SetWindow, EstimatorKind::FgoLc, std::nullopt, a};
+  EXPECT_EQ(journalBody(order), "set-window fgo-lc adaptive/4.5/21.25/0.1/1.5/0.0003");
+  {
+    Journal j(options());
+    j.append("car", order);
+    j.append("car", ControlOrder{ControlCommand::SetWindow, EstimatorKind::FgoLc, Window::ofSeconds(7)});
+    j.commit();
+  }
+  const JournalContents c = Journal(options()).read("car");
+  ASSERT_TRUE(c.issues.empty()) << c.issues.front();
+  ASSERT_EQ(c.entries.size(), 2u);
+  const auto& back = std::get<ControlOrder>(c.entries[0]);
+  EXPECT_EQ(back.command, ControlCommand::SetWindow);
+  EXPECT_EQ(back.estimator, EstimatorKind::FgoLc);
+  EXPECT_FALSE(back.window);
+  ASSERT_TRUE(back.adaptive);
+  EXPECT_EQ(back.adaptive->min_s, a.min_s);
+  EXPECT_EQ(back.adaptive->max_s, a.max_s);
+  EXPECT_EQ(back.adaptive->step_s, a.step_s);
+  EXPECT_EQ(back.adaptive->recent_s, a.recent_s);
+  EXPECT_EQ(back.adaptive->false_alarm, a.false_alarm);
+  EXPECT_FALSE(std::get<ControlOrder>(c.entries[1]).adaptive) << "a fixed window after it stays fixed";
+  EXPECT_EQ(std::get<ControlOrder>(c.entries[1]).window, Window::ofSeconds(7));
+}
+
+TEST_F(JournalTest, BadAdaptiveEntriesAreRefusedWithTheReason) {
+  const auto refusedFor = [](const std::string& body) {
+    const OrRefusal<ControlOrder> order = controlFromJournal(body);
+    EXPECT_FALSE(order.ok()) << body;
+    return order.reason();
+  };
+  EXPECT_NE(refusedFor("set-window all adaptive/5/30").find("adaptive/MIN/MAX/STEP/RECENT/FALSE_ALARM"),
+            std::string::npos);
+  EXPECT_NE(refusedFor("set-window all adaptive/5/x/5/2/0.001").find("'x' is not a number"), std::string::npos);
+  EXPECT_NE(refusedFor("set-window all adaptive/30/5/5/2/0.001").find("max_s 5 must be"), std::string::npos);
+  EXPECT_NE(refusedFor("set-window all adaptive/5/30/5/2/0.001/9").find("adaptive/MIN/MAX"), std::string::npos);
+}
+
+// Feeds the first half of the drive with `order` given at a quarter, rebuilds a session from the
+// journal, and checks that both continue bit for bit alike.
+void expectRebuiltContinuesLikeTheOriginal(const JournalOptions& journal_options, const ControlOrder& order,
+                                           const std::function<void(const VehicleSession&)>& check_rebuilt) {
   std::vector<LogRecord> records;
   for (const LogRecord& r : test::streamedRecords(test::simulatedDrive()))
     if (!std::holds_alternative<GroundTruth>(r)) records.push_back(r);
   const std::size_t half = records.size() / 2;
   SessionOptions so;
   so.estimator.smoother.window = Window::ofSeconds(10);
-  Journal journal(options());
+  Journal journal(journal_options);
   VehicleSession original("car", so);
   original.journalTo(&journal);
   feed(original, records, 0, half / 2);
-  ASSERT_TRUE(original.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(5.0)}).ok);
+  ASSERT_TRUE(original.control(order).ok);
   feed(original, records, half / 2, half);
   journal.commit();
 
@@ -268,7 +312,7 @@ TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOrigina
   const JournalContents contents = journal.read("car");
   ASSERT_TRUE(contents.issues.empty());
   for (const JournalEntry& e : contents.entries) rebuilt.replay(e);
-  EXPECT_EQ(rebuilt.window(EstimatorKind::FgoTc), Window::ofSeconds(5.0)) << "the window order was journaled";
+  check_rebuilt(rebuilt);
   EXPECT_EQ(rebuilt.newestEpochTime(), original.newestEpochTime());
 
   // The IMU the original still held (after its newest epoch) was never processed, so never
@@ -292,6 +336,26 @@ TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOrigina
           << estimatorName(a[i].estimators[k].kind) << " at epoch " << i << " after the rebuild";
     }
   }
+}
+
+TEST_F(JournalTest, SessionRebuiltFromTheJournalContinuesBitForBitLikeTheOriginal) {
+  expectRebuiltContinuesLikeTheOriginal(
+      options(), {ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(5.0)},
+      [](const VehicleSession& rebuilt) {
+        EXPECT_EQ(rebuilt.window(EstimatorKind::FgoTc), Window::ofSeconds(5.0)) << "the window order was journaled";
+      });
+}
+
+TEST_F(JournalTest, SessionRebuiltWithAnAdaptiveWindowContinuesBitForBitLikeTheOriginal) {
+  AdaptiveWindowOptions bounds;
+  bounds.min_s = 4;
+  bounds.max_s = 16;
+  const ControlOrder order{ControlCommand::SetWindow, std::nullopt, std::nullopt, bounds};
+  expectRebuiltContinuesLikeTheOriginal(options(), order, [](const VehicleSession& rebuilt) {
+    const EstimatorState fgo = rebuilt.estimatorStates()[static_cast<std::size_t>(EstimatorKind::FgoTc)];
+    ASSERT_TRUE(fgo.adaptive) << "the adaptive order was journaled";
+    EXPECT_EQ(fgo.adaptive->max_s, 16);
+  });
 }
 
 }  // namespace

@@ -66,6 +66,20 @@ TEST(ServerOptions, OverridesSetSingleEstimatorKeysWithTheEstimatorConfigsChecks
             std::string::npos);
 }
 
+TEST(ServerOptions, AnAdaptiveWindowStartsTheFactorGraphsAdaptiveAtItsLongest) {
+  const EstimatorConfig c = loadEstimatorConfigWithOverrides(
+      kConfigDir + "/canyon.yaml", {"smoother.window=adaptive", "smoother.adaptive_window.max_s=20"});
+  EXPECT_TRUE(c.window.adaptive);
+  EXPECT_EQ(c.window.adaptive_window.max_s, 20);
+  EXPECT_EQ(c.window.adaptive_window.min_s, 5) << "canyon.yaml's";
+  EXPECT_EQ(c.estimator.smoother.window, Window::ofSeconds(20)) << "the estimator options start at max_s";
+  EXPECT_FALSE(loadEstimatorConfigWithOverrides(kConfigDir + "/canyon.yaml", {"gnss.s_uere=5"}).window.adaptive);
+  EXPECT_NE(errorOf([] {
+              loadEstimatorConfigWithOverrides("", {"smoother.window=adaptive", "smoother.adaptive_window.min_s=1"});
+            }).find("recent_s 2 must be positive and below min_s 1"),
+            std::string::npos);
+}
+
 TEST(ServerOptions, WindowTextIsSecondsOrBatch) {
   EXPECT_EQ(Window::parse("30"), Window::ofSeconds(30));
   EXPECT_EQ(Window::parse("30").seconds(), 30.0);

@@ -1,6 +1,10 @@
 // Control orders on a VehicleSession: the window in force is reported back, a filter has no
-// window, invalid windows are refused with the reason, disable/enable/reset do what they say.
+// window, invalid windows are refused with the reason, disable/enable/reset do what they say; the
+// adaptive window is taken by the factor graphs, refused by a filter and for bad bounds, and ended
+// by a fixed window.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "solver/window.h"
 
@@ -80,6 +84,56 @@ TEST(SessionControl, ResetOfTheVehicleLetsTheStreamStartOverAtAnEarlierTime) {
   EXPECT_TRUE(s.control({ControlCommand::Reset, std::nullopt, std::nullopt}).ok);
   EXPECT_FALSE(s.addImu(earlier, now)) << "after a reset the stream starts over at an earlier time";
   EXPECT_FALSE(s.addImu(imu, now)) << "and goes on from there";
+}
+
+AdaptiveWindowOptions adaptiveBounds() {
+  AdaptiveWindowOptions a;
+  a.min_s = 4;
+  a.max_s = 20;
+  return a;
+}
+
+TEST(SessionControl, AdaptiveWithBadBoundsIsRefusedNamingTheRuleAndChangesNothing) {
+  VehicleSession s("car", defaults());
+  ASSERT_TRUE(s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::ofSeconds(12)}).ok);
+  const auto refusedWith = [&](AdaptiveWindowOptions a) {
+    const ControlOutcome out = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, std::nullopt, a});
+    EXPECT_FALSE(out.ok);
+    EXPECT_FALSE(out.adaptive) << "the reply says what is still in force";
+    EXPECT_EQ(out.window, Window::ofSeconds(12));
+    return out.reason;
+  };
+  AdaptiveWindowOptions reversed = adaptiveBounds();
+  reversed.min_s = 25;
+  EXPECT_NE(refusedWith(reversed).find("adaptive window: max_s 20 must be a number of seconds >= min_s 25"),
+            std::string::npos);
+  AdaptiveWindowOptions short_min = adaptiveBounds();
+  short_min.min_s = 1;
+  EXPECT_NE(refusedWith(short_min).find("below min_s 1"), std::string::npos);
+  AdaptiveWindowOptions nan = adaptiveBounds();
+  nan.max_s = std::nan("");
+  EXPECT_NE(refusedWith(nan).find("max_s nan"), std::string::npos);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::ofSeconds(12));
+  EXPECT_FALSE(s.estimatorStates()[static_cast<std::size_t>(EstimatorKind::FgoTc)].adaptive);
+}
+
+TEST(SessionControl, AdaptiveIsRefusedByAFilterTakenByEveryFactorGraphAndEndedByAFixedWindow) {
+  VehicleSession s("car", defaults());
+  const ControlOutcome ekf =
+      s.control({ControlCommand::SetWindow, EstimatorKind::EkfTc, std::nullopt, adaptiveBounds()});
+  EXPECT_FALSE(ekf.ok);
+  EXPECT_NE(ekf.reason.find("ekf-tc is a filter"), std::string::npos) << ekf.reason;
+  const ControlOutcome all = s.control({ControlCommand::SetWindow, std::nullopt, std::nullopt, adaptiveBounds()});
+  ASSERT_TRUE(all.ok) << all.reason;
+  EXPECT_TRUE(all.adaptive);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoLc)->window(), Window::ofSeconds(20)) << "started at its longest";
+  EXPECT_TRUE(s.estimatorStates()[static_cast<std::size_t>(EstimatorKind::FgoLc)].adaptive);
+  EXPECT_FALSE(s.estimatorStates()[static_cast<std::size_t>(EstimatorKind::EkfLc)].adaptive);
+  const ControlOutcome fixed = s.control({ControlCommand::SetWindow, EstimatorKind::FgoTc, Window::batch()});
+  ASSERT_TRUE(fixed.ok);
+  EXPECT_FALSE(fixed.adaptive);
+  EXPECT_EQ(s.estimator(EstimatorKind::FgoTc)->window(), Window::batch());
+  EXPECT_TRUE(s.estimatorStates()[static_cast<std::size_t>(EstimatorKind::FgoLc)].adaptive) << "only fgo-tc changed";
 }
 
 }  // namespace

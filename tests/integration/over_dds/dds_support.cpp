@@ -61,15 +61,32 @@ std::optional<canyon_v1_ControlReply> ControlClient::request(const std::string& 
                                                              std::uint8_t command, double window_s, bool batch,
                                                              std::chrono::milliseconds timeout) {
   OwnedSample<canyon_v1_ControlRequest> req;
+  req->command = command;
+  req->window_s = window_s;
+  req->batch = batch;
+  return send(vehicle, estimator, req, timeout);
+}
+
+std::optional<canyon_v1_ControlReply> ControlClient::requestAdaptive(const std::string& vehicle, std::uint8_t estimator,
+                                                                     double min_s, double max_s,
+                                                                     std::chrono::milliseconds timeout) {
+  OwnedSample<canyon_v1_ControlRequest> req;
+  req->command = canyon_v1_COMMAND_SET_WINDOW;
+  req->adaptive_window = true;
+  req->adaptive_min_s = min_s;
+  req->adaptive_max_s = max_s;
+  return send(vehicle, estimator, req, timeout);
+}
+
+std::optional<canyon_v1_ControlReply> ControlClient::send(const std::string& vehicle, std::uint8_t estimator,
+                                                          OwnedSample<canyon_v1_ControlRequest>& req,
+                                                          std::chrono::milliseconds timeout) {
   copyBounded(req->vehicle_id, vehicle);
+  req->estimator = estimator;
   copyBounded(req->client_id, "integration-test");
   const std::uint64_t id = next_id_++;
   req->request_id = id;
   req->seq = id;
-  req->estimator = estimator;
-  req->command = command;
-  req->window_s = window_s;
-  req->batch = batch;
   writer_.write(req);
   const auto replies = collect<canyon_v1_ControlReply>(
       reader_, [](const auto& got) { return !got.empty(); }, timeout,
@@ -78,6 +95,22 @@ std::optional<canyon_v1_ControlReply> ControlClient::request(const std::string& 
       });
   if (replies.empty()) return std::nullopt;
   return replies.front();
+}
+
+EpochsBefore epochsBefore(const std::vector<LogRecord>& records, std::size_t epoch) {
+  EpochsBefore out;
+  std::size_t epochs = 0;
+  std::optional<GpsNanos> current;
+  for (const LogRecord& r : records) {
+    const RecordKind k = recordKind(r);
+    if (k != RecordKind::Gnss && k != RecordKind::Fix) continue;
+    if (!current || recordTime(r) != *current) {
+      current = recordTime(r);
+      if (epochs++ == epoch) out.time = *current;
+    }
+    if (epochs <= epoch) (k == RecordKind::Gnss ? out.pseudoranges : out.fixes)++;
+  }
+  return out;
 }
 
 }  // namespace canyon::test

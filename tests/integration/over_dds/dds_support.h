@@ -11,6 +11,7 @@
 
 #include "idl/dds.h"
 #include "solver/estimation/estimator.h"
+#include "solver/log/log_record.h"
 
 namespace canyon::test {
 
@@ -37,6 +38,16 @@ std::vector<T> collect(Reader<T>& reader, const std::function<bool(const std::ve
 VecX stateOf(const canyon_v1_Estimate& e, Coupling coupling);
 VecX stateOf(const canyon_v1_WindowState& w, Coupling coupling);  // of a FinalState or SmoothedWindow
 
+// Where the change "before the n-th GNSS epoch" (as LogStreamer's before_epoch counts them: one per
+// time, pseudoranges and fixes of a time together) falls: that epoch's time and how many epochs
+// of each kind an estimator was offered before it (the offline runner's window_changes count).
+struct EpochsBefore {
+  GpsNanos time = 0;
+  int pseudoranges = 0;
+  int fixes = 0;
+};
+EpochsBefore epochsBefore(const std::vector<LogRecord>& records, std::size_t epoch);
+
 // Sends control requests and waits for their replies (matched by client id and request id).
 class ControlClient {
  public:
@@ -46,8 +57,17 @@ class ControlClient {
   std::optional<canyon_v1_ControlReply> request(const std::string& vehicle, std::uint8_t estimator,
                                                 std::uint8_t command, double window_s = 0, bool batch = false,
                                                 std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  // set_window to the adaptive policy within [min_s, max_s] (0: the server's bound).
+  std::optional<canyon_v1_ControlReply> requestAdaptive(const std::string& vehicle, std::uint8_t estimator,
+                                                        double min_s, double max_s,
+                                                        std::chrono::milliseconds timeout = std::chrono::seconds(10));
 
  private:
+  // Addresses `request` (its command and window fields set), sends it, waits for its reply.
+  std::optional<canyon_v1_ControlReply> send(const std::string& vehicle, std::uint8_t estimator,
+                                             OwnedSample<canyon_v1_ControlRequest>& request,
+                                             std::chrono::milliseconds timeout);
+
   Writer<canyon_v1_ControlRequest> writer_;
   Reader<canyon_v1_ControlReply> reader_;
   std::uint64_t next_id_ = 1;

@@ -91,21 +91,9 @@ TEST_F(ServerEqualsOffline, WindowChangeMidStreamIsAcknowledgedAndEqualsTheOffli
   constexpr std::size_t kChangeAt = 60;  // before the 61st GNSS epoch
   // Epochs each kind of estimator was offered before the change (the offline runner counts per
   // estimator).
-  GpsNanos change_time = 0;
-  int pseudorange_before = 0, fixes_before = 0;
-  {
-    std::size_t epochs = 0;
-    std::optional<GpsNanos> current;
-    for (const LogRecord& r : records) {
-      const RecordKind k = recordKind(r);
-      if (k != RecordKind::Gnss && k != RecordKind::Fix) continue;
-      if (!current || recordTime(r) != *current) {
-        current = recordTime(r);
-        if (epochs++ == kChangeAt) change_time = *current;
-      }
-      if (epochs <= kChangeAt) (k == RecordKind::Gnss ? pseudorange_before : fixes_before)++;
-    }
-  }
+  const EpochsBefore before = epochsBefore(records, kChangeAt);
+  const GpsNanos change_time = before.time;
+  const int pseudorange_before = before.pseudoranges, fixes_before = before.fixes;
   EstimatorOptions options;
   options.smoother.window = Window::ofSeconds(30);
 

@@ -31,6 +31,9 @@ alignment:
                             # an epoch at t waits for IMU newer than t + this (latency at real-time rates)
   max_pending_epochs: 1000  # GNSS epochs waiting per vehicle; beyond, the oldest goes without waiting
   max_buffered_imu: 100000  # IMU samples held per vehicle; beyond, the oldest go to the estimators
+  max_lead_s: 60            # a sample this far (s of data time) after the vehicle's newest is refused as
+                            # from the future (it would make every later real sample look late)
+  lead_confirmations: 20    # so many such in a row, nothing near the stream between: its new time
 journal:                    # what a restarted server rebuilds its vehicles from (docs/reliability.md)
   path: ""                  # SQLite file (relative: to this file's directory); "" = no journal
   sync: normal              # normal: survives a killed server; full: an fsync per commit, survives a power cut

@@ -332,7 +332,7 @@ void Server::publish(Vehicle& v, const SessionStep& step) {
                  fmt::format("{}: {}", estimatorName(e.kind), r.refusal->reason));
         continue;
       }
-      estimate_writer_.write(makeEstimate(context, r.newest, v.estimate_seq++));
+      estimate_writer_.write(makeEstimate(context, r.newest, v.estimate_seq++, r.degraded));
       const StateEstimate* at = &r.newest;
       if (r.inserted)
         for (const StateEstimate& s : r.window)

@@ -181,6 +181,8 @@ ServerOptions parseServerOptions(const std::string& yaml_text, const std::string
     align.fail("reorder_window_s", "must be a number >= 0");
   align.count("max_pending_epochs", o.alignment.max_pending_epochs, 1);
   align.count("max_buffered_imu", o.alignment.max_buffered_imu, 1);
+  align.positive("max_lead_s", o.alignment.max_lead_s);
+  align.count("lead_confirmations", o.alignment.lead_confirmations, 1);
   align.finish();
   MapReader journal(top.get("journal"), "journal.", source);
   journal.read("path", o.journal.path, "a file name");
@@ -216,6 +218,8 @@ void ServerOptions::validate() const {
   if (max_vehicles < 1) fail("max_vehicles must be at least 1");
   if (!(alignment.imu_hold_s > 0)) fail("alignment.imu_hold_s must be positive");
   if (!(alignment.reorder_window_s >= 0)) fail("alignment.reorder_window_s must be >= 0");
+  if (!(alignment.max_lead_s > 0)) fail("alignment.max_lead_s must be positive");
+  if (alignment.lead_confirmations < 1) fail("alignment.lead_confirmations must be at least 1");
   if (!(status_period_s > 0)) fail("status_period_s must be positive");
   if (latency_samples < 1) fail("latency_samples must be at least 1");
   if (!(shutdown_timeout_s > 0)) fail("shutdown_timeout_s must be positive");
@@ -257,6 +261,8 @@ std::string describeServerOptions(const ServerOptions& o) {
     << "  reorder_window_s: " << o.alignment.reorder_window_s << "\n"
     << "  max_pending_epochs: " << o.alignment.max_pending_epochs << "\n"
     << "  max_buffered_imu: " << o.alignment.max_buffered_imu << "\n"
+    << "  max_lead_s: " << o.alignment.max_lead_s << "\n"
+    << "  lead_confirmations: " << o.alignment.lead_confirmations << "\n"
     << "journal:\n"
     << "  path: \"" << o.journal.path << "\"\n"
     << "  sync: " << (o.journal.sync == JournalSync::Full ? "full" : "normal") << "\n"

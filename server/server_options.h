@@ -26,6 +26,13 @@ struct AlignmentOptions {
   std::size_t max_pending_epochs = 1000;
   // IMU samples buffered per vehicle; beyond this the oldest go to the estimators unsorted-safe.
   std::size_t max_buffered_imu = 100000;
+  // A sample stamped more than this data time after the newest one the vehicle sent (any topic) is
+  // refused as from the future: let in, it would make every later real sample look late. Longer
+  // than any gap of the whole stream the vehicle should ride through without losing a sample.
+  double max_lead_s = 60;
+  // So many such samples in a row, with none near the stream between them, are the stream's new
+  // time after a long silence: the next one is taken (the ones refused before it are lost).
+  std::size_t lead_confirmations = 20;
 };
 
 // The input journal (server/journal.h): what a restarted server rebuilds its vehicles from.

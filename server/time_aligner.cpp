@@ -24,6 +24,7 @@ std::optional<Refusal> TimeAligner::hold(const char* what, const Held& sample, c
                                          std::map<GpsNanos, Held>& held, WallClock::time_point now) {
   if (!first_seen_) first_seen_ = now;
   const GpsNanos t = sample.sample.time;
+  if (auto future = fromTheFuture(what, t)) return future;
   if ((last_released && t == *last_released) || held.count(t)) {
     return Refusal{RefusalCode::Duplicate,
                    fmt::format("{} sample at {:.3f} s has the time of one already received", what, toSeconds(t))};
@@ -35,7 +36,27 @@ std::optional<Refusal> TimeAligner::hold(const char* what, const Held& sample, c
                                what, toSeconds(t), toSeconds(*processed_until_))};
   }
   held.emplace(t, sample);
+  noteDataTime(t);
   return std::nullopt;
+}
+
+std::optional<Refusal> TimeAligner::fromTheFuture(std::string_view what, GpsNanos t) {
+  const GpsNanos lead = fromSeconds(options_.max_lead_s);
+  if (!newest_data_ || t <= *newest_data_ + lead || ahead_in_a_row_ >= options_.lead_confirmations) {
+    ahead_in_a_row_ = 0;
+    return std::nullopt;
+  }
+  ++ahead_in_a_row_;
+  return Refusal{RefusalCode::InvalidValue,
+                 fmt::format("{} at {:.3f} s is {:.3f} s after this vehicle's newest data ({:.3f} s), more than "
+                             "alignment.max_lead_s = {} s: a time stamp from the future (taken only when {} such "
+                             "come in a row, as the stream's new time)",
+                             what, toSeconds(t), toSeconds(t - *newest_data_), toSeconds(*newest_data_),
+                             options_.max_lead_s, options_.lead_confirmations + 1)};
+}
+
+void TimeAligner::noteDataTime(GpsNanos t) {
+  if (!newest_data_ || t > *newest_data_) newest_data_ = t;
 }
 
 std::optional<Refusal> TimeAligner::addOdometry(const SequencedOdometry& odometry, WallClock::time_point now) {
@@ -72,7 +93,9 @@ std::optional<Refusal> TimeAligner::addEpoch(GnssEpoch epoch, WallClock::time_po
     return Refusal{RefusalCode::Duplicate, fmt::format("{} at {:.3f} s has the time of one already received",
                                                        gnssSourceName(source), toSeconds(t))};
   }
+  if (auto future = fromTheFuture(gnssSourceName(source), t)) return future;
   pending_.emplace(t, Pending{std::move(epoch), now});
+  noteDataTime(t);
   return std::nullopt;
 }
 
@@ -179,6 +202,7 @@ void TimeAligner::noteReplayed(const AlignedSample& sample) {
     last_released_imu_ = t;
     if (!processed_until_ || t > *processed_until_) processed_until_ = t;
     noteImuTime(t);
+    noteDataTime(t);
     return;
   }
   if (const auto* odometry = std::get_if<SequencedOdometry>(&sample)) {
@@ -186,6 +210,7 @@ void TimeAligner::noteReplayed(const AlignedSample& sample) {
     last_released_odometry_ = t;
     if (!processed_until_ || t > *processed_until_) processed_until_ = t;
     noteOdometryTime(t);
+    noteDataTime(t);
     return;
   }
   const GnssEpoch& epoch = std::get<GnssEpoch>(sample);
@@ -193,6 +218,7 @@ void TimeAligner::noteReplayed(const AlignedSample& sample) {
   if (!processed_until_ || t > *processed_until_) processed_until_ = t;
   if (!newest_released_epoch_ || t > *newest_released_epoch_) newest_released_epoch_ = t;
   rememberReleased(epoch.source(), t);
+  noteDataTime(t);
 }
 
 void TimeAligner::reset() {
@@ -209,6 +235,8 @@ void TimeAligner::reset() {
   last_imu_arrival_.reset();
   pending_.clear();
   recent_.clear();
+  newest_data_.reset();
+  ahead_in_a_row_ = 0;
 }
 
 }  // namespace canyon

@@ -19,12 +19,15 @@
 //    odometry has an epoch wait for its odometry to pass t too (as for the IMU), so the epoch
 //    gets the speed and yaw rate up to its time.
 //  - The same (source, time) twice is refused as a duplicate.
+//  - A sample stamped more than max_lead_s after the newest one of any topic is refused as from the
+//    future, unless lead_confirmations of them came in a row (the stream's new time after a silence).
 // Wall time is passed in, so behaviour is deterministic under test.
 #include <chrono>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <optional>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -79,6 +82,9 @@ class TimeAligner {
     GnssEpoch epoch;
     WallClock::time_point arrival;
   };
+  // Refuses a sample stamped more than max_lead_s after the newest data (see AlignmentOptions).
+  std::optional<Refusal> fromTheFuture(std::string_view what, GpsNanos t);
+  void noteDataTime(GpsNanos t);
   bool ready(const Pending& p, WallClock::time_point now, bool holds_may_expire) const;
   bool imuKeepsUp() const;  // the IMU reached the newest released epoch: it is coming, not gone
   void noteImuTime(GpsNanos t);  // an IMU sample at t arrived or was replayed: newest time, interval
@@ -106,6 +112,8 @@ class TimeAligner {
   std::optional<WallClock::time_point> last_imu_arrival_;
   std::multimap<GpsNanos, Pending> pending_;       // GNSS epochs by time (arrival order at ties)
   std::deque<std::pair<GnssSource, GpsNanos>> recent_;  // bounded memory of released epochs
+  std::optional<GpsNanos> newest_data_;            // newest time accepted on any topic
+  std::size_t ahead_in_a_row_ = 0;                 // samples refused as from the future since the last near one
 };
 
 }  // namespace canyon

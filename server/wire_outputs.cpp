@@ -9,10 +9,18 @@
 #include "idl/conversions/window.h"
 #include "server/estimator_codes.h"
 #include "solver/estimation/attitude_estimate.h"
+#include "solver/estimation/degraded.h"
 #include "solver/geodesy.h"
 
 namespace canyon {
 namespace {
+
+static_assert(canyon_v1_DEGRADED_FEW_SATELLITES == degraded::kFewSatellites);
+static_assert(canyon_v1_DEGRADED_GNSS_GAP == degraded::kGnssGap);
+static_assert(canyon_v1_DEGRADED_MEASUREMENTS_REJECTED == degraded::kMeasurementsRejected);
+static_assert(canyon_v1_DEGRADED_IMU_STUCK == degraded::kImuStuck);
+static_assert(canyon_v1_DEGRADED_CLOCK_JUMP == degraded::kClockJump);
+static_assert(canyon_v1_DEGRADED_SOLVE_PROBLEM == degraded::kSolveProblem);
 
 constexpr double kNotComputed = -1.0;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
@@ -74,7 +82,8 @@ canyon_v1_WindowState windowState(const OutputContext& c, const StateEstimate& e
 
 }  // namespace
 
-OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& c, const StateEstimate& e, std::uint64_t seq) {
+OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& c, const StateEstimate& e, std::uint64_t seq,
+                                             std::uint32_t degraded_reasons) {
   using L = StateLayout;
   OwnedSample<canyon_v1_Estimate> out;
   copyTruncated(out->vehicle_id, c.vehicle_id);
@@ -103,6 +112,8 @@ OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& c, const State
       out->position_covariance[3 * r + col] = std::isfinite(v) ? v : (r == col ? kNotComputed : 0.0);
     }
   putAttitude(c, e, *out);
+  out->degraded = degraded_reasons != 0;
+  out->degraded_reasons = degraded_reasons;
   return out;
 }
 

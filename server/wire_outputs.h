@@ -23,8 +23,9 @@ struct OutputContext {
   std::uint8_t clock_mask = 0;  // systems whose clock bias is estimated (tight coupling)
 };
 
+// degraded_reasons: EpochResult::degraded (solver/estimation/degraded.h), the wire's DEGRADED_* bits.
 OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& context, const StateEstimate& newest,
-                                             std::uint64_t seq);
+                                             std::uint64_t seq, std::uint32_t degraded_reasons = 0);
 // The newest MAX_WINDOW_STATES states when the window holds more (total_states says how many).
 OwnedSample<canyon_v1_SmoothedWindow> makeSmoothedWindow(const OutputContext& context,
                                                          const std::vector<StateEstimate>& window,

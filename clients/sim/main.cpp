@@ -15,6 +15,7 @@
 #include "clients/sim/scenario_fields.h"
 #include "clients/sim/scenario_yaml.h"
 #include "clients/sim/simulator.h"
+#include "solver/log/log_faults.h"
 
 namespace {
 
@@ -68,6 +69,11 @@ int main(int argc, char** argv) {
       "Flags override the scenario file. Every scenario key can be set with --set; --print-scenario lists all "
       "keys with their effective values. Exit status: 0 on success, 1 on a bad scenario or a write failure.");
   bool print_scenario = false, quiet = false;
+  std::vector<std::string> fault_texts;
+  app.add_option("--fault", fault_texts,
+                 "Inject a fault, KIND:START:DURATION in seconds after the first record (repeatable; kinds: "
+                 "few-satellites, clock-jump, satellite-error, stuck-imu-axis, gap, future-stamps; "
+                 "docs/reliability.md, \"Faults\")");
   app.add_flag("--print-scenario", print_scenario, "Print the effective scenario as YAML and exit");
   app.add_flag("-q,--quiet", quiet, "No summary on standard error");
 
@@ -111,7 +117,16 @@ int main(int argc, char** argv) {
     }
 
     const auto started = std::chrono::steady_clock::now();
-    const canyon::SimulatedLog log = canyon::simulate(options);
+    std::vector<canyon::LogFault> faults;
+    for (const std::string& f : fault_texts) {
+      try {
+        faults.push_back(canyon::parseFault(f));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(fmt::format("--fault: {}", e.what()));
+      }
+    }
+    canyon::SimulatedLog log = canyon::simulate(options);
+    if (!faults.empty()) log.records = canyon::injectFaults(log.records, faults);
     if (options.output == "-") {
       canyon::writeLog(log, std::cout);
     } else {

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include <fmt/format.h>
 
+#include "solver/estimation/clock_jump.h"
+#include "solver/estimation/degraded.h"
 #include "solver/estimation/ekf_estimator.h"
 #include "solver/estimation/fgo_estimator.h"
 #include "solver/factors/non_holonomic_factor.h"
@@ -90,7 +93,10 @@ std::optional<Refusal> Estimator::addImu(const ImuSample& s) {
     return Refusal{RefusalCode::OutOfOrder, "IMU sample time is not after the previous sample"};
   if (initialized_ && s.time < last_epoch_time_)
     return Refusal{RefusalCode::OutOfOrder, "IMU sample is older than the last processed epoch"};
-  if (options_.use_imu) imu_.push_back(s);
+  if (options_.use_imu) {
+    imu_.push_back(s);
+    stuck_imu_.add(s);
+  }
   // Pruned once the oldest sample is twice the span old, not at every sample: erasing the front
   // of the buffer moves all of it, which at every sample of a fast IMU would cost O(n) each. The
   // alignment takes what is pruned first (it then runs ahead of the epochs, which only happens
@@ -302,6 +308,7 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   const Vec3 anchor = first ? Vec3(first->mean.segment<3>(StateLayout::kPosition))
                             : Vec3(newestState().segment<3>(StateLayout::kPosition));
   for (FactorPtr& f : odometryFactors(time, anchor)) factors.push_back(std::move(f));
+  const bool initialized_before = initialized_;
   if (!initialized_) {
     initializeState(key, time, first->mean, first->sigmas);
     initialized_ = true;
@@ -310,6 +317,7 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
     transition = makeProcessModel(coupling(), inc, newestState().segment<3>(StateLayout::kPosition), options_.process);
     result.used_imu = transition->used_imu;
   }
+  const GpsNanos previous_epoch = initialized_before ? last_epoch_time_ : time;
   processEpoch(key, time, transition, factors, result);
   if (mixture_) {
     // At the real-time estimate: residuals the model has not yet pulled in (a smoothed estimate
@@ -323,8 +331,26 @@ EpochResult Estimator::processMeasurements(GpsNanos time, std::vector<FactorPtr>
   result.time = time;
   result.aligned = strapdown();
   result.residuals = residualsAt(result.newest.state, factors);
+  result.degraded = degradedReasons(result, previous_epoch);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+std::uint32_t Estimator::degradedReasons(const EpochResult& result, GpsNanos previous_epoch) const {
+  std::uint32_t reasons = 0;
+  if (toSeconds(result.time - previous_epoch) > kGnssGapS) reasons |= degraded::kGnssGap;
+  bool rejected = result.excluded > 0;
+  for (const SatelliteResidual& s : result.residuals.satellites) rejected = rejected || s.weight < kDownWeighted;
+  if (rejected) reasons |= degraded::kMeasurementsRejected;
+  if (options_.use_imu && stuck_imu_.stuck()) reasons |= degraded::kImuStuck;
+  if (!result.solve_problem.empty() || !result.converged) reasons |= degraded::kSolveProblem;
+  return reasons;
+}
+
+PseudorangeEpoch Estimator::withoutClockJumps(const PseudorangeEpoch& epoch) const {
+  PseudorangeEpoch out = epoch;
+  for (SatelliteObservation& o : out.observations) o.pseudorange -= clock_jump_m_;
+  return out;
 }
 
 EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors) {
@@ -339,11 +365,13 @@ EpochResult Estimator::processLate(GpsNanos time, std::vector<FactorPtr> factors
   pruneImu(imuNeededFrom());
   for (const StateEstimate& s : result.window)
     if (s.key == time) result.residuals = residualsAt(s.state, factors);
+  result.degraded = degradedReasons(result, time);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
-EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
+EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& received) {
+  const PseudorangeEpoch epoch = withoutClockJumps(received);
   const auto refused = [&](std::string reason) { return refusedEpoch(epoch.time, false, std::move(reason)); };
   if (coupling() != Coupling::Tight) return refused("pseudoranges are not used by a loosely coupled estimator");
   if (initialized_ && epoch.time == last_epoch_time_) return refused("epoch time equals the previous epoch's (duplicate)");
@@ -370,7 +398,22 @@ EpochResult Estimator::addPseudoranges(const PseudorangeEpoch& epoch) {
   }
   auto factors = pseudorangeFactors(epoch, epoch.time, position);
   if (!factors) return refused(factors.refusal().reason);
-  return processMeasurements(epoch.time, std::move(factors).value(), first ? &*first : nullptr);
+  std::uint32_t reasons = 0;
+  if (initialized_) {
+    // The residuals at the newest state show a jump of the receiver clock since it.
+    if (const double jump = receiverClockJump(residualsAt(newestState(), factors.value())); jump != 0) {
+      clock_jump_m_ += jump;
+      factors = pseudorangeFactors(withoutClockJumps(received), epoch.time, position);
+      if (!factors) return refused(factors.refusal().reason);
+      reasons |= degraded::kClockJump;
+    }
+  }
+  std::set<GnssSystem> systems;
+  for (const SatelliteObservation& o : epoch.observations) systems.insert(o.system);
+  if (factors.value().size() < 3 + systems.size()) reasons |= degraded::kFewSatellites;
+  EpochResult result = processMeasurements(epoch.time, std::move(factors).value(), first ? &*first : nullptr);
+  result.degraded |= reasons;
+  return result;
 }
 
 EpochResult Estimator::addFix(const PositionFix& fix) {

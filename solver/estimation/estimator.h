@@ -8,6 +8,7 @@
 // With imu.mechanisation strapdown the state is the strapdown INS's (core/state_layout.h): the
 // base aligns it (StrapdownAlignment) and refuses the epochs before; the backends predict it.
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "solver/core/process_model.h"
 #include "solver/core/state_manifold.h"
 #include "solver/estimation/self_tuning_mixture.h"
+#include "solver/estimation/stuck_imu_detector.h"
 #include "solver/estimation/strapdown_alignment.h"
 #include "solver/factors/antenna_offset.h"
 #include "solver/ins/imu_interval.h"
@@ -85,6 +87,7 @@ struct EpochResult {
   int rank_deficiency = 0;
   bool used_imu = false;
   bool aligned = false;                // strapdown: the INS is aligned (it has a state); AHRS: always false
+  std::uint32_t degraded = 0;          // accepted: why its estimate is degraded (degraded.h bits); 0 = not
   double seconds = 0;                  // processing time of this epoch
 };
 
@@ -169,6 +172,10 @@ class Estimator {
   // The lever arm for GNSS factors on a strapdown state (none when it is zero or in AHRS mode).
   std::optional<AntennaOffset> antennaOffset() const;
   EpochResult processMeasurements(GpsNanos time, std::vector<FactorPtr> factors, const FirstState* first);
+  // The degraded bits every accepted epoch can have (gap, rejections, IMU, solve), at its end.
+  std::uint32_t degradedReasons(const EpochResult& result, GpsNanos previous_epoch) const;
+  // The epoch without the clock jumps taken out so far.
+  PseudorangeEpoch withoutClockJumps(const PseudorangeEpoch& epoch) const;
   EpochResult processLate(GpsNanos time, std::vector<FactorPtr> factors);
   // Refused when no observation is usable.
   OrRefusal<std::vector<FactorPtr>> pseudorangeFactors(const PseudorangeEpoch& epoch, StateKey key,
@@ -191,6 +198,10 @@ class Estimator {
   // whatever order the server receives the topics in.
   GpsNanos alignment_fed_through_ = 0;
   OdometryBuffer odometry_;
+  StuckImuDetector stuck_imu_;
+  // Tight coupling: the receiver clock jumps taken out so far (clock_jump.h), subtracted from
+  // every pseudorange after them.
+  double clock_jump_m_ = 0;
 };
 
 }  // namespace canyon

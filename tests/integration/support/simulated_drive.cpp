@@ -15,6 +15,12 @@ ScenarioOptions shortDrive() {
 }
 }  // namespace
 
+SimulatedLog simulateDrive(double duration_s) {
+  ScenarioOptions options = shortDrive();
+  options.drive.duration_s = duration_s;
+  return simulate(options);
+}
+
 const SimulatedLog& simulatedDrive() {
   static const SimulatedLog log = simulate(shortDrive());
   return log;

@@ -11,6 +11,8 @@ namespace canyon::test {
 const SimulatedLog& simulatedDrive();
 // The same drive with the simulator's wheel odometry switched on (ODOM records at 10 Hz).
 const SimulatedLog& simulatedDriveWithOdometry();
+// The bundled scenario cut to `duration_s` (simulated at each call).
+SimulatedLog simulateDrive(double duration_s);
 // The records without ground truth: what is streamed to the server.
 std::vector<LogRecord> streamedRecords(const SimulatedLog& log);
 // Writes the log to `path` (the canonical format canyon-replay reads).

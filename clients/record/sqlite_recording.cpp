@@ -22,7 +22,7 @@ CREATE TABLE IF NOT EXISTS estimates (
   cov_xx REAL, cov_xy REAL, cov_xz REAL, cov_yy REAL, cov_yz REAL, cov_zz REAL, window_s REAL NOT NULL,
   qw REAL, qx REAL, qy REAL, qz REAL, roll_deg REAL, pitch_deg REAL, yaw_deg REAL,
   att_var_x REAL, att_var_y REAL, att_var_z REAL, bgx REAL, bgy REAL, bgz REAL,
-  bg_var_x REAL, bg_var_y REAL, bg_var_z REAL);
+  bg_var_x REAL, bg_var_y REAL, bg_var_z REAL, degraded_reasons INTEGER);
 CREATE UNIQUE INDEX IF NOT EXISTS estimates_identity ON estimates (vehicle_id, estimator, kind, time_ns);
 CREATE TABLE IF NOT EXISTS residuals (
   vehicle_id TEXT NOT NULL, estimator TEXT NOT NULL, time_ns INTEGER NOT NULL, system TEXT NOT NULL,
@@ -42,7 +42,8 @@ std::string joined(const std::vector<std::string_view>& columns, bool as_placeho
   return out;
 }
 
-// A database an older canyon-record wrote lacks the columns added since (the attitude): add them,
+// A database an older canyon-record wrote lacks the columns added since (the attitude,
+// degraded_reasons): add them,
 // empty (NULL) in the old rows, so that --append continues it.
 void addMissingEstimateColumns(SqliteDatabase& db) {
   std::set<std::string> present;
@@ -109,6 +110,7 @@ bool SqliteRecording::write(const RecordedEstimate& e) {
     b.real(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
   b.real(windowToFile(e.window));
   for (const auto& c : attitudeCells(e)) b.real(c);
+  b.integer(e.degraded_reasons ? std::optional<std::uint64_t>(*e.degraded_reasons) : std::nullopt);
   return insert(b);
 }
 

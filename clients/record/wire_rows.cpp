@@ -86,6 +86,7 @@ RecordedEstimate estimateRow(const canyon_v1_Estimate& s) {
   if (cov.allFinite()) row.position_covariance = cov;  // NaN on the wire: not computed
   row.window = windowOf(row.estimator, s.batch, s.window_s, "Estimate");
   row.attitude = recordedAttitude(s);
+  row.degraded_reasons = s.degraded_reasons;
   return checked(std::move(row));
 }
 

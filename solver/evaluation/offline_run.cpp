@@ -78,6 +78,7 @@ OfflineRun runOffline(const std::vector<LogRecord>& records, const EstimatorOpti
     if (r.refusal) { run.refused.push_back(r.refusal->reason); return; }
     ++run.epochs;
     run.realtime.push_back(r.newest);
+    run.degraded.push_back(r.degraded);
     run.residuals.push_back(r.residuals);
     run.iterations.push_back(r.iterations);
     if (const std::optional<Window> w = estimators[i]->window()) run.windows.push_back(*w);

@@ -23,6 +23,7 @@ struct EstimatorRun {
   std::optional<AdaptiveWindowOptions> adaptive_window;  // FGO: adaptive at the end, within these bounds
   std::vector<Window> windows;            // FGO: the window each processed epoch's update used
   std::vector<StateEstimate> realtime;    // newest state at each processed epoch
+  std::vector<std::uint32_t> degraded;    // EpochResult::degraded of each processed epoch (empty: not known)
   std::vector<StateEstimate> smoothed;    // final estimate of every state (FGO); equals realtime for the EKF
   std::vector<EpochResiduals> residuals;  // at the real-time estimate, one per processed epoch
   std::vector<std::string> refused;       // reasons of epochs that were not processed

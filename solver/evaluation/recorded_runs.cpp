@@ -108,6 +108,7 @@ Recording recordingOf(const OfflineRun& run, const std::vector<LogRecord>& input
       out.estimates.push_back(estimateRow(r.realtime[i], r, EstimateRowKind::RealTime, systems, options.vehicle_id));
       // The window that epoch's update used, as the server's Estimate says it.
       if (i < r.windows.size()) out.estimates.back().window = r.windows[i];
+      if (i < r.degraded.size()) out.estimates.back().degraded_reasons = r.degraded[i];
     }
     if (isFactorGraph(r.kind))
       for (const StateEstimate& s : r.smoothed)
@@ -167,6 +168,7 @@ std::vector<EstimatorRun> runsOf(const Recording& recording, const std::string& 
       if (e.attitude) putAttitude(*e.attitude, couplingOf(kind), s);
       if (e.kind == EstimateRowKind::RealTime) {
         run.realtime.push_back(std::move(s));
+        if (e.degraded_reasons) run.degraded.push_back(*e.degraded_reasons);
         run.window = e.window;
         if (e.window) run.windows.push_back(*e.window);
       } else if (const auto again = final_at.find(e.time); again != final_at.end()) {

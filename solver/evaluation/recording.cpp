@@ -76,7 +76,7 @@ const std::vector<std::string_view>& estimateColumns() {
       "latitude_deg", "longitude_deg", "height_m", "clock_gps_m", "clock_glonass_m", "clock_galileo_m",
       "clock_beidou_m", "clock_drift_mps", "cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz", "cov_zz",
       "window_s", "qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg", "att_var_x", "att_var_y",
-      "att_var_z", "bgx", "bgy", "bgz", "bg_var_x", "bg_var_y", "bg_var_z"};
+      "att_var_z", "bgx", "bgy", "bgz", "bg_var_x", "bg_var_y", "bg_var_z", "degraded_reasons"};
   return kColumns;
 }
 
@@ -116,7 +116,7 @@ const std::vector<std::string_view>& statusColumns() {
 bool isOptionalColumn(std::string_view table_file, std::string_view column) {
   if (table_file == kStatusFile) return column == "processing_s";
   if (table_file != kEstimatesFile) return false;
-  // The attitude columns (after window_s) came with the strapdown INS.
+  // The attitude columns (after window_s) came with the strapdown INS, degraded_reasons after them.
   const auto& all = estimateColumns();
   const auto window = std::find(all.begin(), all.end(), "window_s");
   return std::find(window + 1, all.end(), column) != all.end();
@@ -149,6 +149,8 @@ std::optional<std::string> problemWith(const RecordedEstimate& e) {
   if (e.attitude)
     if (auto a = attitudeProblem(*e.attitude, e.position)) return a;
   if (auto w = windowProblem(e.estimator, e.window)) return w;
+  if (e.kind == EstimateRowKind::Final && e.degraded_reasons)
+    return "degraded_reasons belongs to realtime rows (a final state has none)";
   if (e.kind == EstimateRowKind::Final && !isFactorGraph(e.estimator))
     return fmt::format("kind final belongs to a factor graph estimator, not {}", estimatorName(e.estimator));
   if (e.geodetic) {

@@ -48,6 +48,7 @@ struct RecordedEstimate {
   std::optional<Mat3> position_covariance;              // ECEF, m^2 (symmetric)
   std::optional<Window> window;                         // in force; none for a filter
   std::optional<RecordedAttitude> attitude;             // strapdown INS only
+  std::optional<std::uint32_t> degraded_reasons;        // realtime rows: degraded.h bits (0: not degraded)
 };
 
 // A residual row. system is nullopt for a loosely coupled axis (letter L in the file); prn is

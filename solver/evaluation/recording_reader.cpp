@@ -102,6 +102,10 @@ RecordedEstimate estimateRow(const CsvTableReader& t) {
   }
   e.window = windowCell(t, e.estimator);
   e.attitude = attitudeCells(t);
+  if (const auto d = t.optionalInteger("degraded_reasons", 0)) {
+    if (*d > std::numeric_limits<std::uint32_t>::max()) t.failAt("degraded_reasons", "is larger than 32 bits");
+    e.degraded_reasons = static_cast<std::uint32_t>(*d);
+  }
   checkRow(t, e);
   return e;
 }

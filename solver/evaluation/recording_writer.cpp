@@ -116,6 +116,7 @@ void RecordingWriter::write(const RecordedEstimate& e) {
     row.optional(e.position_covariance ? std::optional<double>((*e.position_covariance)(i, j)) : std::nullopt);
   row.number(windowToFile(e.window));
   for (const auto& c : attitudeCells(e)) row.optional(c);
+  row.optional(e.degraded_reasons);
   emit(estimates_, row.finish());
 }
 

@@ -36,6 +36,14 @@ TEST(WireRows, FgoEstimateCarriesItsWindowAndBatchBecomesInfinity) {
   EXPECT_EQ(estimateRow(*s).window, Window::batch());
 }
 
+TEST(WireRows, EstimateKeepsItsDegradedReasons) {
+  auto s = sampleEstimate(canyon_v1_ESTIMATOR_EKF_TC);
+  EXPECT_EQ(estimateRow(*s).degraded_reasons, std::optional<std::uint32_t>(0));
+  s->degraded = true;
+  s->degraded_reasons = canyon_v1_DEGRADED_FEW_SATELLITES | canyon_v1_DEGRADED_CLOCK_JUMP;
+  EXPECT_EQ(estimateRow(*s).degraded_reasons, std::optional<std::uint32_t>(17));
+}
+
 TEST(WireRows, EkfEstimateHasNoWindowWhateverTheWireSays) {
   auto s = sampleEstimate(canyon_v1_ESTIMATOR_EKF_LC);
   s->window_s = 7;

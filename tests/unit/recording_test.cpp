@@ -270,8 +270,39 @@ std::string withRow(const std::string& row) { return estimatesHeader() + kGoodEs
 const char* kGoodAttitude = "0.7071067811865476,0,0,0.7071067811865476,,,,1e-4,1e-4,1e-3,1e-3,0,0,,,";
 std::string withAttitude(const std::string& attitude) {
   return fullEstimatesHeader() + "car,ekf-lc,realtime,1000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," +
-         kGoodAttitude + "\n" + "car,ekf-lc,realtime,2000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," + attitude +
-         "\n";
+         kGoodAttitude + ",\n" + "car,ekf-lc,realtime,2000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,0," + attitude +
+         ",\n";
+}
+
+// A row with every optional cell empty but degraded_reasons.
+std::string withDegraded(const char* kind, const std::string& degraded) {
+  return fullEstimatesHeader() + "car,fgo-tc," + kind + ",1000,-2418201,5385945,2405224,0,0,0,,,,,,,,,,,,,,,30," +
+         ",,,,,,,,,,,,,,,," + degraded + "\n";
+}
+
+TEST(Recording, DegradedReasonsRoundTripOnRealtimeRowsAndAreEmptyInOlderTables) {
+  TempDir dir;
+  RecordedEstimate e;
+  e.vehicle_id = "car";
+  e.estimator = EstimatorKind::FgoTc;
+  e.time = 1000;
+  e.position = Vec3(1, 2, 6.4e6);
+  e.window = Window::ofSeconds(30);
+  e.degraded_reasons = 0x25;
+  {
+    RecordingWriter w(dir.str());
+    w.write(e);
+    e.kind = EstimateRowKind::Final;
+    EXPECT_THROW(w.write(e), std::invalid_argument) << "a final state is not degraded";
+    w.close();
+  }
+  const Recording read = readRecording(dir.str());
+  ASSERT_EQ(read.estimates.size(), 1u);
+  EXPECT_EQ(read.estimates[0].degraded_reasons, std::optional<std::uint32_t>(0x25));
+  std::istringstream zero(withDegraded("realtime", "0"));
+  EXPECT_EQ(readEstimates(zero, "estimates.csv").at(0).degraded_reasons, std::optional<std::uint32_t>(0));
+  std::istringstream old(estimatesHeader() + kGoodEstimate);
+  EXPECT_FALSE(readEstimates(old, "estimates.csv").at(0).degraded_reasons.has_value());
 }
 
 TEST(Recording, AnEstimatesTableFromBeforeTheAttitudeColumnsStillReads) {
@@ -295,7 +326,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadRow{"AttitudeWithoutGyroBias", withAttitude("1,0,0,0,,,,,,,,,,,,"), 3, "without its gyro bias"},
         BadRow{"GyroBiasWithoutAttitude", withAttitude(",,,,,,,,,,0,0,0,,,"), 3, "without an attitude"},
         BadRow{"AnglesAwayFromTheQuaternion", withAttitude("1,0,0,0,0,0,45,,,,0,0,0,,,"), 3, "deg away from the attitude"},
-        BadRow{"NegativeAttitudeVariance", withAttitude("1,0,0,0,,,,-1,1,1,0,0,0,,,"), 3, "att_var_x"}),
+        BadRow{"NegativeAttitudeVariance", withAttitude("1,0,0,0,,,,-1,1,1,0,0,0,,,"), 3, "att_var_x"},
+        BadRow{"DegradedOnAFinalRow", withDegraded("final", "4"), 2, "realtime rows"},
+        BadRow{"NegativeDegraded", withDegraded("realtime", "-1"), 2, "degraded_reasons"},
+        BadRow{"DegradedBeyond32Bits", withDegraded("realtime", "4294967296"), 2, "32 bits"}),
     [](const auto& info) { return info.param.name; });
 
 INSTANTIATE_TEST_SUITE_P(
@@ -415,6 +449,8 @@ TEST(RecordedRuns, AnOfflineRunThroughARecordingGivesTheSameTable) {
     EXPECT_EQ(a.window, b.window);
     EXPECT_EQ(a.seconds, b.seconds);
     EXPECT_EQ(a.epochs, b.epochs);
+    EXPECT_EQ(a.degraded.size(), a.realtime.size());
+    EXPECT_EQ(a.degraded, b.degraded);
     ASSERT_EQ(a.residuals.size(), b.residuals.size()) << estimatorName(a.kind);
     for (EstimateKind kind : {EstimateKind::RealTime, EstimateKind::Smoothed}) {
       const ComparisonColumn ca = evaluateRun(a, run.truth, kind), cb = evaluateRun(b, run.truth, kind);

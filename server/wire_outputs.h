@@ -29,8 +29,9 @@ struct OutputContext {
 // false / 0 for a fixed window or a filter.
 void putAdaptiveWindow(const std::optional<AdaptiveWindowOptions>& adaptive, bool& flag, double& min_s, double& max_s);
 
+// degraded_reasons: EpochResult::degraded (solver/estimation/degraded.h), the wire's DEGRADED_* bits.
 OwnedSample<canyon_v1_Estimate> makeEstimate(const OutputContext& context, const StateEstimate& newest,
-                                             std::uint64_t seq);
+                                             std::uint64_t seq, std::uint32_t degraded_reasons = 0);
 // The newest MAX_WINDOW_STATES states when the window holds more (total_states says how many).
 OwnedSample<canyon_v1_SmoothedWindow> makeSmoothedWindow(const OutputContext& context,
                                                          const std::vector<StateEstimate>& window,

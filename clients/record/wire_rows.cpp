@@ -87,6 +87,7 @@ RecordedEstimate estimateRow(const canyon_v1_Estimate& s) {
   row.window = windowOf(row.estimator, s.batch, s.window_s, "Estimate");
   row.adaptive_window = row.window && s.adaptive_window;
   row.attitude = recordedAttitude(s);
+  row.degraded_reasons = s.degraded_reasons;
   return checked(std::move(row));
 }
 

@@ -49,6 +49,7 @@ struct RecordedEstimate {
   std::optional<Window> window;                         // in force; none for a filter
   std::optional<RecordedAttitude> attitude;             // strapdown INS only
   bool adaptive_window = false;                         // window was chosen by the adaptive policy
+  std::optional<std::uint32_t> degraded_reasons;        // realtime rows: degraded.h bits (0: not degraded)
 };
 
 // A residual row. system is nullopt for a loosely coupled axis (letter L in the file); prn is

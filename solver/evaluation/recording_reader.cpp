@@ -106,6 +106,10 @@ RecordedEstimate estimateRow(const CsvTableReader& t) {
   const std::optional<std::uint64_t> adaptive = t.optionalCount("adaptive_window");
   if (adaptive && *adaptive > 1) t.failAt("adaptive_window", fmt::format("{} is neither 0 nor 1", *adaptive));
   e.adaptive_window = adaptive.value_or(0) == 1;
+  if (const auto d = t.optionalInteger("degraded_reasons", 0)) {
+    if (*d > std::numeric_limits<std::uint32_t>::max()) t.failAt("degraded_reasons", "is larger than 32 bits");
+    e.degraded_reasons = static_cast<std::uint32_t>(*d);
+  }
   checkRow(t, e);
   return e;
 }

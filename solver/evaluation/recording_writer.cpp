@@ -117,6 +117,7 @@ void RecordingWriter::write(const RecordedEstimate& e) {
   row.number(windowToFile(e.window));
   for (const auto& c : attitudeCells(e)) row.optional(c);
   row.integer(e.adaptive_window ? 1 : 0);
+  row.optional(e.degraded_reasons);
   emit(estimates_, row.finish());
 }
 

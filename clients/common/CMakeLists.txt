@@ -1,6 +1,7 @@
 # canyon_client_common: what the DDS clients (replay, ctl, record) share: streaming a canonical log
 # into the server with flow control, tracking the server's epoch acknowledgements, progress output,
-# and the control client (one ControlRequest out, its replies back) that ctl and replay --resume use.
+# the control client (one ControlRequest out, its replies back) that ctl and replay --resume use,
+# and the SIGINT/SIGTERM stop signal of record and xcdr1-bridge.
 if(TARGET canyon_wire)
   file(GLOB CANYON_CLIENT_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_library(canyon_client_common STATIC ${CANYON_CLIENT_COMMON_SOURCES})

@@ -5,15 +5,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "clients/common/stop_signal.h"
 #include "clients/record/extra_tables.h"
 #include "clients/record/recorder.h"
 #include "clients/record/recording_session.h"
@@ -26,17 +25,6 @@ constexpr int kExitOk = 0;
 constexpr int kExitWriteFailed = 1;  // the recording could not be opened or written
 constexpr int kExitUsage = 2;
 constexpr int kExitDdsError = 4;
-
-std::atomic<int> g_stop_signal{0};
-extern "C" void onStopSignal(int signal) { g_stop_signal.store(signal); }
-
-void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
 
 int fail(int code, const std::string& message) {
   std::cerr << "canyon-record: " << message << "\n";
@@ -159,7 +147,7 @@ int main(int argc, char** argv) {
   if (duration_s > 0) stop_at = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
   std::string why = "signal";
   try {
-    while (g_stop_signal.load() == 0) {
+    while (stopSignal().load() == 0) {
       const auto now = Clock::now();
       if (stop_at && now >= *stop_at) {
         if (why == "signal") why = "duration";
@@ -173,7 +161,7 @@ int main(int argc, char** argv) {
         stop_at = stop_at ? std::min(*stop_at, linger_end) : linger_end;
       }
     }
-    if (g_stop_signal.load() != 0) why = fmt::format("signal {}", g_stop_signal.load());
+    if (stopSignal().load() != 0) why = fmt::format("signal {}", stopSignal().load());
     recorder->finish();
     recording.writer->close();
     if (sqlite) sqlite->close();

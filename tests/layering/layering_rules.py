@@ -33,7 +33,7 @@ FOLDER_LAYER = {
     "clients/adapters": "client library",
 }
 # The client programs: each may use the client libraries, never another program's folder.
-CLIENT_PROGRAMS = ["ctl", "eval", "offline", "record", "replay", "sim", "ubx2log", "rinex2log"]
+CLIENT_PROGRAMS = ["ctl", "eval", "offline", "record", "replay", "sim", "ubx2log", "rinex2log", "xcdr1-bridge"]
 for program in CLIENT_PROGRAMS:
     FOLDER_LAYER["clients/" + program] = "client " + program
 

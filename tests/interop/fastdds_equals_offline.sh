@@ -30,7 +30,9 @@ fail() {
 server_pid=$!
 "$bin/clients/xcdr1-bridge/canyon-xcdr1-bridge" --domain "$domain" > bridge.log 2>&1 &
 bridge_pid=$!
-"$peer" "$root/config/fastdds-loopback.xml" "$domain" sim.log demo-car peer > peer.log 2>&1 || fail "canyon-fastdds-peer failed"
+# Bounded below the ctest timeout, so that a run that hangs still prints the three logs.
+timeout 80 "$peer" "$root/config/fastdds-loopback.xml" "$domain" sim.log demo-car peer > peer.log 2>&1 ||
+  fail "canyon-fastdds-peer failed (exit $?)"
 kill -TERM "$server_pid"
 wait "$server_pid" || fail "canyon-server did not stop cleanly"
 server_pid=""

@@ -25,7 +25,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <map>
 #include <set>
@@ -82,6 +84,9 @@ void asCanyon(EndpointQos& qos) {
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 
+// Set when the participant's teardown did not finish in time (see ~Peer).
+bool g_teardown_hung = false;
+
 class Peer {
  public:
   Peer(int domain, const std::string& profile_file) {
@@ -94,9 +99,21 @@ class Peer {
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   }
+  // Fast DDS 2.9's teardown of a participant whose remote peers are leaving at the same moment
+  // was seen to block for over a minute (about one run in ten of the interop test with other DDS
+  // tests beside it), after everything was received and written. It gets 10 s; past that the
+  // process leaves without it (main exits with _Exit, skipping the static destructors that would
+  // wait for the same threads).
   ~Peer() {
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    auto done = std::async(std::launch::async, [p = participant_] {
+      p->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+    });
+    if (done.wait_for(std::chrono::seconds(10)) == std::future_status::ready) return;
+    std::cerr << "canyon-fastdds-peer: Fast DDS did not delete its participant within 10 s; exiting without it\n";
+    g_teardown_hung = true;
+    // Leaked on purpose: destroying a std::async future waits for its task.
+    new std::future<void>(std::move(done));
   }
 
   template <class PubSubType>
@@ -360,7 +377,12 @@ int main(int argc, char** argv) {
       std::cerr << "canyon-fastdds-peer: vehicle id '" << vehicle << "' must have 1 to 32 characters\n";
       return 2;
     }
-    return run(std::stoi(argv[2]), argv[1], argv[3], vehicle, argv[5]);
+    const int status = run(std::stoi(argv[2]), argv[1], argv[3], vehicle, argv[5]);
+    if (g_teardown_hung) {
+      std::cout.flush();
+      std::_Exit(status);
+    }
+    return status;
   } catch (const std::exception& e) {
     std::cerr << "canyon-fastdds-peer: " << e.what() << "\n";
     return 1;

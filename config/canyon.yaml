@@ -68,6 +68,18 @@ imu:
     gyro_bias_instability: 10   # deg/h
     bias_correlation_s: 300     # s, time over which a bias wanders by its instability (random walk)
   vehicle_noise: {}           # per vehicle id, the keys of imu.noise that differ: {car1: {angle_random_walk: 0.1}}
+  alignment:                  # strapdown only: before the first state (docs/models.md, "Alignment"); the defaults suit a car
+    standstill_s: 1.0         # s of IMU at rest that make a standstill (roll, pitch and gyro bias from it)
+    max_force_drift: 0.05     # m/s^2 the mean force may move within a standstill
+    heading_baseline_s: 5.0   # s of GNSS track the heading is taken over (a walker: about 20)
+    min_speed: 1.0            # m/s over the baseline (a walker: about 0.5)
+    min_distance: 5.0         # m over the baseline, and at least
+    min_distance_sigmas: 4    # this many sigmas of the difference of its end positions
+    level_sigma_rest: 0.02    # rad, roll and pitch after a standstill
+    level_sigma_unknown: 0.2  # rad, roll and pitch taken level without one
+    gyro_bias_sigma_rest: 2.0e-4    # rad/s, gyro bias after a standstill
+    gyro_bias_sigma_unknown: 0.01   # rad/s, without one
+    min_heading_sigma: 0.05   # rad, floor of the heading's sigma (crab angle, slip)
 
 smoother:
   window: batch               # seconds, batch (unbounded), or adaptive (chosen online within adaptive_window)

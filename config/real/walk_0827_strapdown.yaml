@@ -1,5 +1,9 @@
-# walk_0827 (docs/results.md, "walk_0827 with the raw IMU"): ES-EKF-TC with the raw IMU as a
-# strapdown INS, beside the constant-velocity run; the IMU noise stays the consumer default. With
-# this recording the INS does not align (the walk is too slow for the GNSS-track heading).
+# walk_0827 (docs/results.md, "walk_0827 with the raw IMU"): the raw IMU as a strapdown INS, beside
+# the constant-velocity run; the IMU noise stays the consumer default. A walker is slower than the
+# car the alignment's defaults suit: its heading is taken over 20 s of GNSS track at 0.5 m/s or more
+# (over 5 s the walk covers about 4 m, well under four sigmas of two single-point positions).
 imu:
   mechanisation: strapdown
+  alignment:
+    heading_baseline_s: 20
+    min_speed: 0.5

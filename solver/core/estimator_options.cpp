@@ -205,6 +205,22 @@ EstimatorOptions parseEstimatorOptions(const std::string& yaml_text, const std::
       Section noise(s.child("noise"), "imu.noise.", source);
       readImuNoise(noise, o.imu_noise);
     }
+    {
+      // The strapdown alignment's thresholds and first sigmas, each positive (alignment_options.h).
+      Section a(s.child("alignment"), "imu.alignment.", source);
+      StrapdownAlignmentOptions& al = o.alignment;
+      a.number("standstill_s", al.standstill_s, 1.0, true);
+      a.number("max_force_drift", al.max_force_drift, 1.0, true);
+      a.number("heading_baseline_s", al.heading_baseline_s, 1.0, true);
+      a.number("min_speed", al.min_speed, 1.0, true);
+      a.number("min_distance", al.min_distance, 1.0, true);
+      a.number("min_distance_sigmas", al.min_distance_sigmas, 1.0, true);
+      a.number("level_sigma_rest", al.level_sigma_rest, 1.0, true);
+      a.number("level_sigma_unknown", al.level_sigma_unknown, 1.0, true);
+      a.number("gyro_bias_sigma_rest", al.gyro_bias_sigma_rest, 1.0, true);
+      a.number("gyro_bias_sigma_unknown", al.gyro_bias_sigma_unknown, 1.0, true);
+      a.number("min_heading_sigma", al.min_heading_sigma, 1.0, true);
+    }
     // Per vehicle: the keys given override imu.noise for that vehicle id.
     const YAML::Node vehicles = s.child("vehicle_noise");
     if (vehicles.IsDefined() && !vehicles.IsNull()) {

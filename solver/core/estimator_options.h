@@ -9,6 +9,7 @@
 #include "solver/core/imu_integration.h"
 #include "solver/core/robust_loss.h"
 #include "solver/gnss/weighting.h"
+#include "solver/core/alignment_options.h"
 #include "solver/ins/imu_noise.h"
 #include "solver/window.h"
 
@@ -124,6 +125,7 @@ struct EstimatorOptions {
   // Raw-IMU noise for the strapdown INS (imu.noise), and per vehicle id (imu.vehicle_noise).
   ins::ImuNoise imu_noise;
   std::map<std::string, ins::ImuNoise> vehicle_imu_noise;
+  StrapdownAlignmentOptions alignment;  // imu.alignment: the strapdown INS's alignment
   const ins::ImuNoise& imuNoiseFor(const std::string& vehicle) const;
   ConsistencyCheck ekf_consistency;  // the EKFs' innovation test and exclusion
   OdometryOptions odometry;

@@ -58,7 +58,7 @@ Estimator::Estimator(EstimatorKind kind, const EstimatorOptions& options) : kind
   // Without the IMU there is nothing to mechanise: the constant-velocity model of the GNSS state.
   if (options_.use_imu && options_.imu.mechanisation == ImuMechanisation::Strapdown) {
     options_.imu_noise.validate();
-    alignment_.emplace();
+    alignment_.emplace(options_.alignment);
   }
 }
 

@@ -72,7 +72,7 @@ std::optional<AlignedStart> StrapdownAlignment::addPosition(GpsNanos time, const
   const double distance = std::hypot(moved_enu.x(), moved_enu.y());
   const double seconds = secondsBetween(first.time, time);
   const double noise = std::hypot(first.sigma, sigma);
-  const double needed = std::max(options_.min_distance, 4 * noise);
+  const double needed = std::max(options_.min_distance, options_.min_distance_sigmas * noise);
   if (seconds <= 0 || distance < needed || distance / seconds < options_.min_speed) {
     waiting_for_ = fmt::format("the GNSS track to give the heading: {:.1f} m in {:.1f} s, {:.1f} m at {:.1f} m/s needed{}",
                                distance, seconds, needed, options_.min_speed,

@@ -67,6 +67,9 @@ TEST(ImuNoiseOptions, BadValuesAreRefusedNamingTheKey) {
                 .find("imu.vehicle_noise.car1.bias_correlation_s: must be positive"),
             std::string::npos);
   EXPECT_NE(errorOf("imu: {vehicle_noise: [car1]}").find("imu.vehicle_noise: must be a map"), std::string::npos);
+  EXPECT_NE(errorOf("imu: {alignment: {heading_baseline_s: 0}}").find("imu.alignment.heading_baseline_s: must be positive"),
+            std::string::npos);
+  EXPECT_NE(errorOf("imu: {alignment: {baseline: 20}}").find("imu.alignment.baseline: unknown key"), std::string::npos);
   EXPECT_NE(errorOf("imu: {noise: {angle_random_walk: -1}}").find("test.yaml"), std::string::npos);
   // Built in code, the struct checks itself.
   ins::ImuNoise bad;

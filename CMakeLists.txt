@@ -16,6 +16,7 @@ option(CANYON_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CANYON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CANYON_BUILD_DDS "Build the DDS server and clients (needs Cyclone DDS)" ON)
 option(CANYON_FUZZ "Build the libFuzzer targets with ASan + UBSan (clang; scripts/fuzz)" OFF)
+set(CANYON_FUZZ_PREBUILT "" CACHE PATH "With CANYON_FUZZ: a Release build of this tree whose objects the fuzz build links instead of compiling what it does not fuzz")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CANYON_FUZZ)

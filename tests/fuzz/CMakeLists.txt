@@ -62,10 +62,45 @@ if(CANYON_FUZZ)
       target_compile_options(${decoder} PRIVATE ${CANYON_FUZZ_INSTRUMENT})
     endif()
   endforeach()
+  set(decoder_sources ${CANYON_SOURCE_DIR}/solver/core/estimator_options.cpp ${CANYON_SOURCE_DIR}/server/journal.cpp)
   set_source_files_properties(${CANYON_SOURCE_DIR}/solver/core/estimator_options.cpp
                               DIRECTORY ${CANYON_SOURCE_DIR}/solver PROPERTIES COMPILE_OPTIONS "${CANYON_FUZZ_INSTRUMENT}")
   set_source_files_properties(${CANYON_SOURCE_DIR}/server/journal.cpp
                               DIRECTORY ${CANYON_SOURCE_DIR}/server PROPERTIES COMPILE_OPTIONS "${CANYON_FUZZ_INSTRUMENT}")
+
+  # CANYON_FUZZ_PREBUILT: a Release build of the same tree (scripts/fuzz passes build/ when it has
+  # one). The libraries the targets only link and never run (the estimators, the evaluation, the
+  # server) are then archived from that build's objects instead of being compiled again, which was
+  # about half of the fuzz build's time; their decoder files above are still compiled here,
+  # instrumented. The objects are GCC's, linked with clang's: the same C++ ABI and libstdc++.
+  if(CANYON_FUZZ_PREBUILT)
+    foreach(library canyon_solver canyon_evaluation canyon_server_core)
+      if(NOT TARGET ${library})
+        continue()
+      endif()
+      get_target_property(library_source_dir ${library} SOURCE_DIR)
+      get_target_property(library_binary_dir ${library} BINARY_DIR)
+      file(RELATIVE_PATH binary_subdir ${CMAKE_BINARY_DIR} ${library_binary_dir})
+      set(object_dir ${CANYON_FUZZ_PREBUILT}/${binary_subdir}/CMakeFiles/${library}.dir)
+      get_target_property(sources ${library} SOURCES)
+      set(prebuilt_sources)
+      foreach(source ${sources})
+        cmake_path(ABSOLUTE_PATH source BASE_DIRECTORY ${library_source_dir} NORMALIZE OUTPUT_VARIABLE absolute)
+        if(NOT absolute MATCHES "\\.(cpp|c)$" OR absolute IN_LIST decoder_sources)
+          list(APPEND prebuilt_sources ${absolute})
+          continue()
+        endif()
+        file(RELATIVE_PATH relative ${library_source_dir} ${absolute})
+        set(object ${object_dir}/${relative}.o)
+        if(NOT EXISTS ${object})
+          message(FATAL_ERROR "CANYON_FUZZ_PREBUILT: ${object} is missing: build ${library} in ${CANYON_FUZZ_PREBUILT} first "
+                              "(scripts/fuzz does), or configure without CANYON_FUZZ_PREBUILT")
+        endif()
+        list(APPEND prebuilt_sources ${object})
+      endforeach()
+      set_property(TARGET ${library} PROPERTY SOURCES ${prebuilt_sources})
+    endforeach()
+  endif()
 endif()
 
 canyon_fuzz_target(log_reader LIBRARIES canyon::log SEEDS ${CANYON_SOURCE_DIR}/tests/data/bad_logs)

@@ -33,6 +33,17 @@ void sequence(FuzzBytes& in, Seq& seq, std::vector<Element>& storage, std::uint3
   seq._release = false;
 }
 
+// The strapdown INS's members that Estimate and WindowState both append.
+template <class Sample>
+void attitude(FuzzBytes& in, Sample& s) {
+  s.has_attitude = in.flag();
+  numbers(in, s.attitude_wxyz, 1);
+  numbers(in, s.roll_pitch_yaw_rad, 4);
+  numbers(in, s.attitude_variance, 0.01);
+  numbers(in, s.gyro_bias, 0.01);
+  numbers(in, s.gyro_bias_variance, 1e-4);
+}
+
 void imu(FuzzBytes& in) {
   canyon_v1_ImuSample s{};
   in.text(s.vehicle_id);
@@ -121,6 +132,10 @@ void estimate(FuzzBytes& in) {
   s.has_clock_drift = in.flag();
   s.clock_drift_mps = in.number(1);
   numbers(in, s.position_covariance, 1);
+  attitude(in, s);
+  s.adaptive_window = in.flag();
+  s.degraded = in.flag();
+  s.degraded_reasons = in.raw<std::uint32_t>();
   canyon::estimateRow(s);
 }
 
@@ -140,6 +155,7 @@ void finalState(FuzzBytes& in) {
   numbers(in, s.state.position_variance, 1);
   numbers(in, s.state.velocity_variance, 1);
   numbers(in, s.state.clock_variance, 1);
+  attitude(in, s.state);
   const double window_s = in.number(1);
   canyon::finalStateRow(s, canyon::wire::windowFromWire(in.flag(), window_s));
 }

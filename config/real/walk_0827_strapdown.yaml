@@ -7,3 +7,10 @@ imu:
   alignment:
     heading_baseline_s: 20
     min_speed: 0.5
+# The incremental smoother's Levenberg-Marquardt test rejects the steps of this walk (docs/results.md,
+# "walk_0827 with the raw IMU"): a state left within the relinearisation threshold keeps its old
+# linearisation point, the tight preintegration factor's model there disagrees with its cost, and
+# no damping of the relinearised states removes that disagreement, so the update ends without the
+# epoch's GNSS. Plain Gauss-Newton converges on every epoch and follows the ES-EKF.
+smoother:
+  levenberg_marquardt: false

@@ -21,4 +21,6 @@ void LatencyWindow::add(double seconds) {
 
 double LatencyWindow::percentile(double p) const { return nearestRankPercentile(values_, p); }
 
+double LatencyWindow::max() const { return values_.empty() ? 0.0 : *std::max_element(values_.begin(), values_.end()); }
+
 }  // namespace canyon

@@ -14,6 +14,8 @@ class LatencyWindow {
   std::size_t size() const { return values_.size(); }
   // Nearest-rank percentile (0 < p <= 100) of the values held, in seconds; 0 when empty.
   double percentile(double p) const;
+  // The largest value held, in seconds; 0 when empty.
+  double max() const;
 
  private:
   std::size_t capacity_;

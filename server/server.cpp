@@ -424,6 +424,10 @@ void Server::publishStatusIfDue(Clock::time_point now, bool force) {
       e.updates = states[i].updates;
       e.latency_p50_us = states[i].latency_p50_s * 1e6;
       e.latency_p99_us = states[i].latency_p99_s * 1e6;
+      e.latency_max_us = states[i].latency_max_s * 1e6;
+      e.cpu_p50_us = states[i].cpu_p50_s * 1e6;
+      e.cpu_p99_us = states[i].cpu_p99_s * 1e6;
+      e.cpu_max_us = states[i].cpu_max_s * 1e6;
       e.strapdown = states[i].strapdown;
       e.aligned = states[i].aligned_since.has_value();
       e.aligned_since_ns = states[i].aligned_since.value_or(0);

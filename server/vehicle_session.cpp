@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "solver/estimation/fgo_estimator.h"
+#include "solver/stopwatch.h"
 
 namespace canyon {
 bool EpochOutcome::usedByAny() const {
@@ -16,6 +17,7 @@ VehicleSession::VehicleSession(std::string vehicle_id, SessionOptions options)
   for (EstimatorKind kind : kAllEstimators) {
     Slot& s = slot(kind);
     s.latency = LatencyWindow(options_.latency_samples);
+    s.cpu = LatencyWindow(options_.latency_samples);
     if (!isFactorGraph(kind)) continue;
     s.window.emplace(options_.estimator.smoother.window);
     if (options_.window.adaptive) s.window->setAdaptive(options_.window.adaptive_window);
@@ -147,14 +149,19 @@ void VehicleSession::feedEpoch(const GnssEpoch& epoch, SessionStep& step) {
       e.window = s.window->window();
       e.adaptive_window = s.window->adaptiveBounds().has_value();
     }
+    // Wall and CPU time over the same span, the whole call (the IMU since the previous epoch
+    // included), so that wall minus CPU is the time the thread waited for a core.
+    const UpdateStopwatch watch;
     if (const auto* pr = std::get_if<PseudorangeEpoch>(&epoch.data)) {
       e.result = s.estimator->addPseudoranges(*pr);
     } else {
       e.result = s.estimator->addFix(std::get<PositionFix>(epoch.data));
     }
+    const double wall_s = watch.wallSeconds(), cpu_s = watch.cpuSeconds();
     if (e.result.accepted()) {
       ++s.updates;
-      s.latency.add(e.result.seconds);
+      s.latency.add(wall_s);
+      s.cpu.add(cpu_s);
       if (e.result.aligned && !s.aligned_since) s.aligned_since = e.result.time;
     }
     if (s.window) s.window->afterEpoch(e.result, *s.estimator);  // the window of its next update
@@ -268,6 +275,10 @@ std::vector<EstimatorState> VehicleSession::estimatorStates() const {
     st.updates = s.updates;
     st.latency_p50_s = s.latency.percentile(50);
     st.latency_p99_s = s.latency.percentile(99);
+    st.latency_max_s = s.latency.max();
+    st.cpu_p50_s = s.cpu.percentile(50);
+    st.cpu_p99_s = s.cpu.percentile(99);
+    st.cpu_max_s = s.cpu.max();
     st.strapdown = s.estimator && s.estimator->strapdown();
     st.aligned_since = s.aligned_since;
     if (const auto* fgo = dynamic_cast<const FgoEstimator*>(s.estimator.get())) {

@@ -79,8 +79,12 @@ struct EstimatorState {
   std::size_t states = 0;
   std::size_t factors = 0;
   std::uint64_t updates = 0;
-  double latency_p50_s = 0;
+  double latency_p50_s = 0;            // wall time per update, over the last latency_samples updates
   double latency_p99_s = 0;
+  double latency_max_s = 0;
+  double cpu_p50_s = 0;                // CPU time of the session's thread per update, same updates
+  double cpu_p99_s = 0;
+  double cpu_max_s = 0;
   bool strapdown = false;                // imu.mechanisation strapdown (with the IMU in use)
   std::optional<GpsNanos> aligned_since; // strapdown: the time of its first INS state; none before
 };
@@ -129,6 +133,7 @@ class VehicleSession {
     std::unique_ptr<Estimator> estimator;  // null: disabled
     std::optional<WindowPolicy> window;    // a factor graph's, kept while it is disabled; none for a filter
     LatencyWindow latency;
+    LatencyWindow cpu;
     std::uint64_t updates = 0;
     std::optional<GpsNanos> aligned_since;  // the first epoch its INS was aligned at (reset by a restart)
   };

@@ -106,13 +106,17 @@ std::string statusTable(const std::vector<StatusView>& statuses, const std::stri
     out += fmt::format("vehicle {}  server {}  data time {:.3f} s (GPS)  uptime {:.1f} s  memory {}  status #{}\n",
                        s.vehicle_id, s.server_id, s.time_ns * 1e-9, s.uptime_s, mebibytes(s.memory_bytes), s.seq);
     const std::size_t width = windowWidth(s.estimators, 9);
-    out += fmt::format("  {:<9} {:<7} {:>{}} {:>7} {:>8} {:>9} {:>12} {:>12}  {}\n", "estimator", "enabled", "window",
-                       width, "states", "factors", "updates", "p50 us", "p99 us", "INS aligned");
+    // Per update: wall time p50 / p99 / max, then the server thread's CPU time p50 / p99 / max.
+    out += fmt::format("  {:<9} {:<7} {:>{}} {:>7} {:>8} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}  {}\n",
+                       "estimator", "enabled", "window", width, "states", "factors", "updates", "p50 us", "p99 us",
+                       "max us", "cpu p50", "cpu p99", "cpu max", "INS aligned");
     for (const EstimatorStatusView& e : s.estimators) {
       if (!selected(e, estimator)) continue;
-      out += fmt::format("  {:<9} {:<7} {:>{}} {:>7} {:>8} {:>9} {:>12.1f} {:>12.1f}  {}\n", e.estimator,
-                         e.enabled ? "yes" : "no", windowCell(e.window, e.adaptive), width, e.states, e.factors,
-                         e.updates, e.latency_p50_us, e.latency_p99_us, insCell(e));
+      out += fmt::format(
+          "  {:<9} {:<7} {:>{}} {:>7} {:>8} {:>9} {:>10.1f} {:>10.1f} {:>10.1f} {:>10.1f} {:>10.1f} {:>10.1f}  {}\n",
+          e.estimator, e.enabled ? "yes" : "no", windowCell(e.window, e.adaptive), width, e.states, e.factors,
+          e.updates, e.latency_p50_us, e.latency_p99_us, e.latency_max_us, e.cpu_p50_us, e.cpu_p99_us, e.cpu_max_us,
+          insCell(e));
     }
     out += fmt::format("  {:<18} {:>10} {:>10} {:>10}\n", "input topic", "received", "rejected", "lost");
     const std::pair<const char*, const TopicCountsView*> topics[] = {
@@ -132,9 +136,10 @@ std::string statusJson(const std::vector<StatusView>& statuses, const std::strin
       if (!rows.empty()) rows += ",";
       rows += fmt::format(
           "{{\"estimator\":{},\"enabled\":{},{},\"states\":{},\"factors\":{},\"updates\":{},\"latency_p50_us\":{},"
-          "\"latency_p99_us\":{},{},{}}}",
+          "\"latency_p99_us\":{},{},{},\"latency_max_us\":{},\"cpu_p50_us\":{},\"cpu_p99_us\":{},\"cpu_max_us\":{}}}",
           jsonString(e.estimator), e.enabled, windowJson(e.window), e.states, e.factors, e.updates,
-          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us), insJson(e), adaptiveJson(e.adaptive));
+          jsonNumber(e.latency_p50_us), jsonNumber(e.latency_p99_us), insJson(e), adaptiveJson(e.adaptive),
+          jsonNumber(e.latency_max_us), jsonNumber(e.cpu_p50_us), jsonNumber(e.cpu_p99_us), jsonNumber(e.cpu_max_us));
     }
     if (!items.empty()) items += ",";
     items += fmt::format(

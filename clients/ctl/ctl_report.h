@@ -7,7 +7,7 @@
 //    "enabled":true,"adaptive":null}]}
 // JSON of status: {"statuses":[{"vehicle":...,"server":...,"time_ns":...,"seq":...,"uptime_s":...,
 //   "memory_bytes":...,"estimators":[{"estimator","enabled","window_s","batch","states","factors",
-//   "updates","latency_p50_us","latency_p99_us","ins","adaptive"}],"imu":{"received","rejected","lost"},
+//   "updates","latency_p50_us","latency_p99_us","ins","adaptive","latency_max_us","cpu_p50_us","cpu_p99_us","cpu_max_us"}],"imu":{"received","rejected","lost"},
 //   "pseudorange_epoch":{...},"position_fix":{...}}]}
 // "ins" is null without a strapdown INS, else {"aligned":bool,"aligned_since_ns":GPS ns or null}
 // (the table's "INS aligned" column: "-", "no", or "since T s").

@@ -40,6 +40,10 @@ StatusView statusView(const canyon_v1_Status& status) {
     row.updates = e.updates;
     row.latency_p50_us = e.latency_p50_us;
     row.latency_p99_us = e.latency_p99_us;
+    row.latency_max_us = e.latency_max_us;
+    row.cpu_p50_us = e.cpu_p50_us;
+    row.cpu_p99_us = e.cpu_p99_us;
+    row.cpu_max_us = e.cpu_max_us;
     row.strapdown = e.strapdown;
     if (e.strapdown && e.aligned) row.aligned_since_ns = e.aligned_since_ns;
     view.estimators.push_back(std::move(row));

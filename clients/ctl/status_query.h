@@ -19,7 +19,8 @@ struct EstimatorStatusView {
   std::optional<Window> window;  // nullopt for a filter (EKF), which has none
   std::optional<AdaptiveBounds> adaptive;  // the policy's bounds when it chooses the window
   std::uint64_t states = 0, factors = 0, updates = 0;
-  double latency_p50_us = 0, latency_p99_us = 0;
+  double latency_p50_us = 0, latency_p99_us = 0, latency_max_us = 0;  // wall time per update
+  double cpu_p50_us = 0, cpu_p99_us = 0, cpu_max_us = 0;              // the server thread's CPU per update
   bool strapdown = false;                      // the strapdown INS (false from a server before it)
   std::optional<std::int64_t> aligned_since_ns;  // strapdown: aligned since this GPS time; none before
 };

@@ -7,20 +7,9 @@
 #include <vector>
 
 #include "solver/estimation/estimator.h"
+#include "solver/stopwatch.h"
 
 namespace canyon {
-
-// Wall and thread-CPU time since construction.
-class UpdateStopwatch {
- public:
-  UpdateStopwatch();
-  double wallSeconds() const;
-  double cpuSeconds() const;
-
- private:
-  std::chrono::steady_clock::time_point wall_start_;
-  double cpu_start_ = 0;
-};
 
 struct UpdateTimes {
   std::vector<double> wall_s;  // one per epoch offered, in order

@@ -61,6 +61,24 @@ TEST(CtlReport, StatusJsonGivesAFilterNullWindowAndBatch) {
       << json;
 }
 
+TEST(CtlReport, StatusGivesWallAndCpuTimePerUpdateAsP50P99AndMax) {
+  StatusView s = vehicleStatus();
+  EstimatorStatusView& fgo = s.estimators[2];
+  fgo.latency_p50_us = 150.5;
+  fgo.latency_p99_us = 900.25;
+  fgo.latency_max_us = 1500.5;
+  fgo.cpu_p50_us = 120.25;
+  fgo.cpu_p99_us = 800.5;
+  fgo.cpu_max_us = 1200.75;
+  const std::string row = rowOf(statusTable({s}, "all"), "fgo-tc");
+  EXPECT_NE(row.find("150.5      900.2     1500.5      120.2      800.5     1200.8"), std::string::npos) << row;
+  const std::string json = statusJson({s}, "fgo-tc");
+  EXPECT_NE(json.find("\"latency_p50_us\":150.5,\"latency_p99_us\":900.25,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"latency_max_us\":1500.5,\"cpu_p50_us\":120.25,\"cpu_p99_us\":800.5,\"cpu_max_us\":1200.75}"),
+            std::string::npos)
+      << json;
+}
+
 // ekf-lc runs the strapdown INS and is aligned, ekf-tc runs it and is not yet, fgo-lc has none.
 StatusView insStatus() {
   StatusView s = vehicleStatus();
@@ -123,8 +141,8 @@ TEST(CtlReport, JsonGivesTheAdaptiveBoundsAndKeepsTheWindowKeys) {
   EXPECT_NE(json.find("\"estimator\":\"fgo-tc\",\"enabled\":true,\"window_s\":15,\"batch\":false"),
             std::string::npos)
       << json;
-  EXPECT_NE(json.find("\"adaptive\":{\"min_s\":5,\"max_s\":30}}"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"ins\":null,\"adaptive\":null}"), std::string::npos) << "fixed windows: null\n" << json;
+  EXPECT_NE(json.find("\"adaptive\":{\"min_s\":5,\"max_s\":30},\"latency_max_us\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"ins\":null,\"adaptive\":null,"), std::string::npos) << "fixed windows: null\n" << json;
 
   ControlExchange exchange;
   exchange.result = ControlExchange::Result::Answered;

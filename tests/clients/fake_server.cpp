@@ -198,6 +198,10 @@ void FakeServer::publishStatus(std::int64_t time_ns) {
     row.updates = 100 + e;
     row.latency_p50_us = 150.5;
     row.latency_p99_us = 900.25;
+    row.latency_max_us = 1500.5;
+    row.cpu_p50_us = 120.25;
+    row.cpu_p99_us = 800.5;
+    row.cpu_max_us = 1200.75;
   }
   s->imu = {1000, 2, 0};
   s->pseudorange_epoch = {10, 1, 0};

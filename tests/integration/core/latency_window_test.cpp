@@ -22,7 +22,21 @@ TEST(LatencyWindow, OldValuesLeaveWhenTheWindowIsFull) {
   EXPECT_EQ(w.percentile(99), 1);
 }
 
-TEST(LatencyWindow, EmptyWindowReportsZero) { EXPECT_EQ(LatencyWindow(5).percentile(50), 0); }
+TEST(LatencyWindow, EmptyWindowReportsZero) {
+  EXPECT_EQ(LatencyWindow(5).percentile(50), 0);
+  EXPECT_EQ(LatencyWindow(5).max(), 0);
+}
+
+TEST(LatencyWindow, MaxIsTheLargestValueStillHeld) {
+  LatencyWindow w(3);
+  w.add(2);
+  w.add(9);
+  w.add(4);
+  EXPECT_EQ(w.max(), 9);
+  w.add(1);
+  w.add(1);
+  EXPECT_EQ(w.max(), 4) << "9 left the window";
+}
 
 }  // namespace
 }  // namespace canyon

@@ -124,6 +124,24 @@ TEST(SessionMatchesOffline, InLogOrderEveryEstimatorAndEpochIsBitForBitTheOfflin
   expectBitwiseEqual(server.realtime, runOffline(records, options.estimator, OfflineRunOptions{}));
 }
 
+// The Status figures: each estimator's wall and CPU time per update, p50 <= p99 <= max, over the
+// updates it made (not a timing test: no bound on the values, only what they must be).
+TEST(SessionStatus, EveryEstimatorReportsWallAndCpuTimePerUpdateAsOrderedPercentiles) {
+  const std::vector<LogRecord> records = test::streamedRecords(test::simulatedDrive());
+  VehicleSession session("car", sessionOptions(30));
+  runSession(session, inLogOrder(records));
+  for (const EstimatorState& st : session.estimatorStates()) {
+    SCOPED_TRACE(std::string(estimatorName(st.kind)));
+    ASSERT_GT(st.updates, 100u);
+    EXPECT_GT(st.latency_p50_s, 0);
+    EXPECT_LE(st.latency_p50_s, st.latency_p99_s);
+    EXPECT_LE(st.latency_p99_s, st.latency_max_s);
+    EXPECT_GT(st.cpu_p50_s, 0);
+    EXPECT_LE(st.cpu_p50_s, st.cpu_p99_s);
+    EXPECT_LE(st.cpu_p99_s, st.cpu_max_s);
+  }
+}
+
 TEST(SessionMatchesOffline, EpochsAheadOfTheirImuAndSwappedImuGiveTheSameResults) {
   // Each GNSS/FIX record arrives 40 IMU samples early, and IMU pairs are swapped: the topics'
   // relative order over DDS is not guaranteed, and samples from one writer may be reordered.
